@@ -1,0 +1,1 @@
+//! placeholder: the deeprts bridge is being written.

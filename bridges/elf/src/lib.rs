@@ -1,0 +1,1 @@
+//! placeholder: the elf bridge is being written.

@@ -1,0 +1,1 @@
+//! placeholder: the linewars bridge is being written.

@@ -1,0 +1,288 @@
+//! The safe core of a pool: sizes, argument checks, per-env row borrowing and auto-reset.
+//! Shared by the C entry points ([`crate::ffi`]) and the in-process [`crate::direct`] driver,
+//! so that a bridge behaves identically through the ABI and when called as a Rust library.
+
+use std::ops::Range;
+
+use crate::out::{EnvOut, EventSink, Planes};
+use crate::rng::mix_seed;
+use crate::spec::{Dtype, EnvSpec};
+use crate::{Bridge, BridgeError, Config, Event};
+
+/// A bridge plus the sizes every call is checked against.
+#[derive(Debug)]
+pub(crate) struct PoolCore<B> {
+    pub(crate) bridge: B,
+    pub(crate) spec: EnvSpec,
+    pub(crate) num_envs: usize,
+    pub(crate) host_slots: usize,
+    pub(crate) planes_f32: bool,
+    planes_row: usize,
+    vector_row: usize,
+    mask_row: usize,
+    nvec: Vec<u32>,
+    action_row: usize,
+    pub(crate) events_per_env: usize,
+    auto_reset: bool,
+    /// The seed of each env's current episode, for auto-reset.
+    seeds: Vec<u64>,
+    /// Auto-reset writes its reward/cost here so the step's own values survive.
+    scratch_reward: Vec<f32>,
+    scratch_cost: Vec<f32>,
+}
+
+/// The host's buffers for the whole pool, already checked for size.
+#[derive(Debug)]
+pub(crate) struct Slices<'a> {
+    pub(crate) planes: Planes<'a>,
+    pub(crate) vector: &'a mut [f32],
+    pub(crate) mask: &'a mut [u8],
+    pub(crate) reward: &'a mut [f32],
+    pub(crate) cost: &'a mut [f32],
+    pub(crate) terminated: &'a mut [u8],
+    pub(crate) truncated: &'a mut [u8],
+    pub(crate) events: &'a mut [Event],
+    pub(crate) event_counts: &'a mut [u32],
+}
+
+/// Element counts of every buffer of a pool.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Sizes {
+    pub(crate) planes: usize,
+    pub(crate) vector: usize,
+    pub(crate) mask: usize,
+    pub(crate) rows: usize,
+    pub(crate) envs: usize,
+    pub(crate) events: usize,
+    pub(crate) actions: usize,
+}
+
+impl<B: Bridge> PoolCore<B> {
+    pub(crate) fn create(config: &[u8], num_envs: usize) -> Result<Self, BridgeError> {
+        if num_envs == 0 {
+            return Err(BridgeError::new("num_envs must be at least 1"));
+        }
+        let config = Config::parse(config)?;
+        let bridge = B::create(&config, num_envs)?;
+        let spec = bridge.spec().clone();
+        if spec.action.nvec.is_empty() || spec.action.nvec.contains(&0) {
+            return Err(BridgeError::new(
+                "spec: the action nvec is empty or has a 0 component",
+            ));
+        }
+        let host_slots = spec.host_slots();
+        Ok(PoolCore {
+            num_envs,
+            host_slots,
+            planes_f32: spec.planes.dtype == Dtype::F32,
+            planes_row: spec.planes.len(),
+            vector_row: spec.vector.len(),
+            mask_row: spec.action.mask_len(),
+            nvec: spec.action.nvec.clone(),
+            action_row: spec.action.len(),
+            events_per_env: spec.max_events_per_step,
+            auto_reset: config.auto_reset,
+            seeds: vec![0; num_envs],
+            scratch_reward: vec![0.0; host_slots],
+            scratch_cost: vec![0.0; host_slots],
+            spec,
+            bridge,
+        })
+    }
+
+    pub(crate) fn sizes(&self) -> Sizes {
+        let rows = self.num_envs * self.host_slots;
+        Sizes {
+            planes: rows * self.planes_row,
+            vector: rows * self.vector_row,
+            mask: rows * self.mask_row,
+            rows,
+            envs: self.num_envs,
+            events: self.num_envs * self.events_per_env,
+            actions: rows * self.action_row,
+        }
+    }
+
+    fn check_ids(&self, ids: &[u32]) -> Result<(), BridgeError> {
+        match ids.iter().find(|&&i| i as usize >= self.num_envs) {
+            Some(bad) => Err(BridgeError(format!(
+                "env id {bad} out of range (pool has {})",
+                self.num_envs
+            ))),
+            None => Ok(()),
+        }
+    }
+
+    pub(crate) fn reset(
+        &mut self,
+        ids: &[u32],
+        seeds: &[u64],
+        s: &mut Slices<'_>,
+    ) -> Result<(), BridgeError> {
+        self.check_ids(ids)?;
+        if seeds.len() != ids.len() {
+            return Err(BridgeError(format!(
+                "{} seeds for {} env ids",
+                seeds.len(),
+                ids.len()
+            )));
+        }
+        for (&id, &seed) in ids.iter().zip(seeds) {
+            let env = id as usize;
+            self.seeds[env] = seed;
+            let mut o = env_out(self.layout(), s, env);
+            self.bridge.reset(env, seed, &mut o)?;
+        }
+        Ok(())
+    }
+
+    pub(crate) fn step(
+        &mut self,
+        ids: &[u32],
+        actions: &[i32],
+        s: &mut Slices<'_>,
+    ) -> Result<(), BridgeError> {
+        self.check_ids(ids)?;
+        let want = self.sizes().actions;
+        if actions.len() != want {
+            return Err(BridgeError(format!(
+                "buffer `actions` has {} elements, the pool needs {want}",
+                actions.len()
+            )));
+        }
+        for &id in ids {
+            let env = id as usize;
+            let acts = &actions[rows(env, self.host_slots * self.action_row)];
+            check_actions(&self.nvec, acts, env)?;
+            let mut o = env_out(self.layout(), s, env);
+            self.bridge.step(env, acts, &mut o)?;
+            if self.auto_reset && o.is_done() {
+                let seed = mix_seed(self.seeds[env]);
+                self.seeds[env] = seed;
+                let mut r = reset_out(&mut o, &mut self.scratch_reward, &mut self.scratch_cost);
+                self.bridge.reset(env, seed, &mut r.out())?;
+            }
+        }
+        Ok(())
+    }
+
+    fn layout(&self) -> Layout {
+        Layout {
+            host_slots: self.host_slots,
+            planes_row: self.planes_row,
+            vector_row: self.vector_row,
+            mask_row: self.mask_row,
+            events_per_env: self.events_per_env,
+        }
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Layout {
+    host_slots: usize,
+    planes_row: usize,
+    vector_row: usize,
+    mask_row: usize,
+    events_per_env: usize,
+}
+
+fn rows(env: usize, per_env: usize) -> Range<usize> {
+    env * per_env..(env + 1) * per_env
+}
+
+/// Zero env `env`'s rewards, costs, flags and event count, and borrow its rows.
+fn env_out<'s>(l: Layout, s: &'s mut Slices<'_>, env: usize) -> EnvOut<'s> {
+    let planes = match &mut s.planes {
+        Planes::U8(v) => Planes::U8(&mut v[rows(env, l.host_slots * l.planes_row)]),
+        Planes::F32(v) => Planes::F32(&mut v[rows(env, l.host_slots * l.planes_row)]),
+    };
+    let reward = &mut s.reward[rows(env, l.host_slots)];
+    let cost = &mut s.cost[rows(env, l.host_slots)];
+    reward.fill(0.0);
+    cost.fill(0.0);
+    s.terminated[env] = 0;
+    s.truncated[env] = 0;
+    s.event_counts[env] = 0;
+    EnvOut {
+        host_slots: l.host_slots,
+        planes,
+        vector: &mut s.vector[rows(env, l.host_slots * l.vector_row)],
+        mask: &mut s.mask[rows(env, l.host_slots * l.mask_row)],
+        reward,
+        cost,
+        terminated: &mut s.terminated[env],
+        truncated: &mut s.truncated[env],
+        events: EventSink {
+            buf: &mut s.events[rows(env, l.events_per_env)],
+            count: &mut s.event_counts[env],
+        },
+    }
+}
+
+/// Borrowed pieces for resetting a finished env in place: its observation and mask rows, with
+/// scratch reward/cost/flags/events so the step's own values survive.
+struct ResetOut<'o> {
+    host_slots: usize,
+    planes: Planes<'o>,
+    vector: &'o mut [f32],
+    mask: &'o mut [u8],
+    reward: &'o mut [f32],
+    cost: &'o mut [f32],
+    flags: [u8; 2],
+    count: u32,
+}
+
+impl ResetOut<'_> {
+    fn out(&mut self) -> EnvOut<'_> {
+        let [term, trunc] = &mut self.flags;
+        EnvOut {
+            host_slots: self.host_slots,
+            planes: match &mut self.planes {
+                Planes::U8(v) => Planes::U8(v),
+                Planes::F32(v) => Planes::F32(v),
+            },
+            vector: self.vector,
+            mask: self.mask,
+            reward: self.reward,
+            cost: self.cost,
+            terminated: term,
+            truncated: trunc,
+            events: EventSink {
+                buf: &mut [],
+                count: &mut self.count,
+            },
+        }
+    }
+}
+
+fn reset_out<'o>(
+    o: &'o mut EnvOut<'_>,
+    reward: &'o mut [f32],
+    cost: &'o mut [f32],
+) -> ResetOut<'o> {
+    ResetOut {
+        host_slots: o.host_slots,
+        planes: match &mut o.planes {
+            Planes::U8(v) => Planes::U8(v),
+            Planes::F32(v) => Planes::F32(v),
+        },
+        vector: o.vector,
+        mask: o.mask,
+        reward,
+        cost,
+        flags: [0, 0],
+        count: 0,
+    }
+}
+
+fn check_actions(nvec: &[u32], acts: &[i32], env: usize) -> Result<(), BridgeError> {
+    for (i, &a) in acts.iter().enumerate() {
+        let n = nvec[i % nvec.len()];
+        if a < 0 || a as u32 >= n {
+            return Err(BridgeError(format!(
+                "env {env}: action value {a} at position {i} is outside 0..{n}"
+            )));
+        }
+    }
+    Ok(())
+}
