@@ -1,0 +1,25 @@
+//! Test plugin: exports a vtable with the right magic but a future ABI version, as a bridge
+//! built against a newer SDK would, so the host must refuse it naming both versions.
+
+use bot_host_abi::BridgeVTable;
+
+/// The header of a vtable from ABI version 999; a correct host reads nothing past it.
+#[repr(C)]
+#[derive(Debug)]
+pub struct FutureHeader {
+    magic: u64,
+    abi_version: u32,
+    struct_size: u32,
+}
+
+static TABLE: FutureHeader = FutureHeader {
+    magic: bot_host_abi::BRIDGE_MAGIC,
+    abi_version: 999,
+    struct_size: 4096,
+};
+
+/// Entry point of a bridge built for an ABI this host does not speak.
+#[unsafe(no_mangle)]
+pub extern "C" fn bot_host_bridge_v1() -> *const BridgeVTable {
+    (&raw const TABLE).cast()
+}
