@@ -33,8 +33,8 @@ impl Config {
         if bytes.iter().all(u8::is_ascii_whitespace) {
             return Ok(Config::default());
         }
-        let raw: RawConfig = serde_json::from_slice(bytes)
-            .map_err(|e| BridgeError(format!("config JSON: {e}")))?;
+        let raw: RawConfig =
+            serde_json::from_slice(bytes).map_err(|e| BridgeError(format!("config JSON: {e}")))?;
         let players = raw.players.map(|names| {
             names
                 .into_iter()

@@ -64,11 +64,15 @@ fn view(s: &str) -> StrView {
 
 unsafe extern "C" fn describe<B: Bridge>() -> StrView {
     static DESCRIBE: OnceLock<String> = OnceLock::new();
-    let text = DESCRIBE.get_or_init(|| match catch_unwind(|| serde_json::to_string(&B::describe())) {
-        Ok(Ok(json)) => json,
-        Ok(Err(e)) => serde_json::json!({ "error": format!("describe: {e}") }).to_string(),
-        Err(p) => serde_json::json!({ "error": format!("describe panicked: {}", panic_message(&*p)) })
-            .to_string(),
+    let text = DESCRIBE.get_or_init(|| {
+        match catch_unwind(|| serde_json::to_string(&B::describe())) {
+            Ok(Ok(json)) => json,
+            Ok(Err(e)) => serde_json::json!({ "error": format!("describe: {e}") }).to_string(),
+            Err(p) => {
+                serde_json::json!({ "error": format!("describe panicked: {}", panic_message(&*p)) })
+                    .to_string()
+            }
+        }
     });
     view(text)
 }
@@ -182,7 +186,11 @@ unsafe extern "C" fn last_error<B: Bridge>(pool: PoolPtr, buf: *mut u8, cap: usi
     let Some(p) = (unsafe { pool_mut::<B>(pool) }) else {
         return 0;
     };
-    let mut e = ErrorBuf { ptr: buf, cap, len: 0 };
+    let mut e = ErrorBuf {
+        ptr: buf,
+        cap,
+        len: 0,
+    };
     // SAFETY: the host passes `buf` null or valid for `cap` bytes.
     unsafe { write_error(&mut e, &p.last_error) };
     e.len
@@ -260,13 +268,23 @@ unsafe fn slices<'a, B: Bridge>(
         )));
     }
     let z = core.sizes();
-    // SAFETY (every `slice` call below): the host guarantees each pointer valid for its
-    // stated length; `slice` checks that length against the pool's own size.
+    // SAFETY: for every `slice` call below, the host guarantees each pointer valid for its
+    // stated length, and `slice` checks that length against the pool's own size.
     unsafe {
         let planes = if core.planes_f32 {
-            Planes::F32(slice("planes", b.planes as *mut f32, b.planes_len, z.planes)?)
+            Planes::F32(slice(
+                "planes",
+                b.planes as *mut f32,
+                b.planes_len,
+                z.planes,
+            )?)
         } else {
-            Planes::U8(slice("planes", b.planes as *mut u8, b.planes_len, z.planes)?)
+            Planes::U8(slice(
+                "planes",
+                b.planes as *mut u8,
+                b.planes_len,
+                z.planes,
+            )?)
         };
         Ok(Slices {
             planes,
@@ -332,7 +350,12 @@ unsafe extern "C" fn step<B: Bridge>(
     }
 }
 
-unsafe extern "C" fn render<B: Bridge>(pool: PoolPtr, env: u32, rgb: *mut u8, len: usize) -> Status {
+unsafe extern "C" fn render<B: Bridge>(
+    pool: PoolPtr,
+    env: u32,
+    rgb: *mut u8,
+    len: usize,
+) -> Status {
     // SAFETY: `pool` is a live handle; `rgb` is valid for `len` bytes (ABI contract).
     unsafe {
         guarded::<B>(pool, "render", |core| {

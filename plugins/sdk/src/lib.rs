@@ -53,8 +53,12 @@ pub trait Bridge: Send + Sized + 'static {
 
     /// Apply one decision per host slot (`actions` holds `host_slots * action_len` values) and
     /// advance `env` by one environment step.
-    fn step(&mut self, env: usize, actions: &[i32], out: &mut EnvOut<'_>)
-    -> Result<(), BridgeError>;
+    fn step(
+        &mut self,
+        env: usize,
+        actions: &[i32],
+        out: &mut EnvOut<'_>,
+    ) -> Result<(), BridgeError>;
 
     /// Slow-path statistics as JSON.
     fn info(&self) -> serde_json::Value {

@@ -26,6 +26,8 @@ pub(crate) struct PoolCore<B> {
     auto_reset: bool,
     /// The seed of each env's current episode, for auto-reset.
     seeds: Vec<u64>,
+    /// Per env: reset since its last terminal step (a finished env must be reset first).
+    live: Vec<bool>,
     /// Auto-reset writes its reward/cost here so the step's own values survive.
     scratch_reward: Vec<f32>,
     scratch_cost: Vec<f32>,
@@ -83,6 +85,7 @@ impl<B: Bridge> PoolCore<B> {
             events_per_env: spec.max_events_per_step,
             auto_reset: config.auto_reset,
             seeds: vec![0; num_envs],
+            live: vec![false; num_envs],
             scratch_reward: vec![0.0; host_slots],
             scratch_cost: vec![0.0; host_slots],
             spec,
@@ -130,8 +133,10 @@ impl<B: Bridge> PoolCore<B> {
         for (&id, &seed) in ids.iter().zip(seeds) {
             let env = id as usize;
             self.seeds[env] = seed;
+            self.live[env] = false;
             let mut o = env_out(self.layout(), s, env);
             self.bridge.reset(env, seed, &mut o)?;
+            self.live[env] = true;
         }
         Ok(())
     }
@@ -150,17 +155,24 @@ impl<B: Bridge> PoolCore<B> {
                 actions.len()
             )));
         }
+        if let Some(&id) = ids.iter().find(|&&id| !self.live[id as usize]) {
+            return Err(BridgeError(format!(
+                "env {id}: no episode in progress (never reset, or over); reset it first"
+            )));
+        }
         for &id in ids {
             let env = id as usize;
             let acts = &actions[rows(env, self.host_slots * self.action_row)];
             check_actions(&self.nvec, acts, env)?;
             let mut o = env_out(self.layout(), s, env);
             self.bridge.step(env, acts, &mut o)?;
+            self.live[env] = !o.is_done();
             if self.auto_reset && o.is_done() {
                 let seed = mix_seed(self.seeds[env]);
                 self.seeds[env] = seed;
                 let mut r = reset_out(&mut o, &mut self.scratch_reward, &mut self.scratch_cost);
                 self.bridge.reset(env, seed, &mut r.out())?;
+                self.live[env] = true;
             }
         }
         Ok(())

@@ -61,17 +61,17 @@ impl Bridge for Faulty {
         if fail == "create-panic" {
             panic!("create panicked on purpose (testkit)");
         }
-        let players = config
-            .players
-            .clone()
-            .unwrap_or_else(|| vec![Driver::Host]);
+        let players = config.players.clone().unwrap_or_else(|| vec![Driver::Host]);
         Ok(Faulty {
             spec: EnvSpec {
                 name: "faulty".into(),
                 players: players
                     .into_iter()
                     .enumerate()
-                    .map(|(i, driver)| PlayerSlot { name: format!("p{i}"), driver })
+                    .map(|(i, driver)| PlayerSlot {
+                        name: format!("p{i}"),
+                        driver,
+                    })
                     .collect(),
                 planes: PlanesSpec {
                     channels: 1,
@@ -115,7 +115,12 @@ impl Bridge for Faulty {
         Ok(())
     }
 
-    fn step(&mut self, env: usize, _actions: &[i32], out: &mut EnvOut<'_>) -> Result<(), BridgeError> {
+    fn step(
+        &mut self,
+        env: usize,
+        _actions: &[i32],
+        out: &mut EnvOut<'_>,
+    ) -> Result<(), BridgeError> {
         self.trip("step")?;
         self.steps += 1;
         self.counters[env] += 1;

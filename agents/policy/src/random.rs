@@ -1,0 +1,103 @@
+//! The random agent: for every action component (of every cell), a value drawn uniformly
+//! among those the mask marks legal. Seeded per episode, so play is reproducible.
+
+use bot_host_sdk::Rng;
+use bot_host_sdk::rng::mix_seed;
+
+use crate::{Agent, Batch};
+
+#[derive(Debug, Default)]
+pub struct Random {
+    rngs: Vec<Rng>,
+}
+
+impl Random {
+    pub fn new() -> Self {
+        Random::default()
+    }
+
+    fn rng(&mut self, row: usize) -> &mut Rng {
+        while self.rngs.len() <= row {
+            let seed = mix_seed(self.rngs.len() as u64);
+            self.rngs.push(Rng::seed(seed));
+        }
+        &mut self.rngs[row]
+    }
+}
+
+/// Fill `out` (one value per component) with uniformly drawn legal values of `mask`.
+/// A component with no legal value gets 0, which the bridge then refuses or ignores.
+pub fn sample_legal(nvec: &[u32], mask: &[u8], rng: &mut Rng, out: &mut [i32]) {
+    let mut offset = 0;
+    for (i, slot) in out.iter_mut().enumerate() {
+        let n = nvec[i % nvec.len()] as usize;
+        let logits = &mask[offset..offset + n];
+        offset += n;
+        let legal = logits.iter().filter(|&&m| m != 0).count();
+        *slot = if legal == 0 {
+            0
+        } else {
+            let k = rng.below(legal);
+            logits
+                .iter()
+                .enumerate()
+                .filter(|(_, m)| **m != 0)
+                .nth(k)
+                .map_or(0, |(v, _)| v as i32)
+        };
+    }
+}
+
+impl Agent for Random {
+    fn name(&self) -> &str {
+        "random"
+    }
+
+    fn reset(&mut self, row: usize, seed: u64) {
+        *self.rng(row) = Rng::seed(mix_seed(seed ^ 0x5241_4E44));
+    }
+
+    fn act(&mut self, batch: &Batch<'_>, rows: &[usize], actions: &mut [i32]) {
+        let len = batch.spec.action.len();
+        for &row in rows {
+            let mask = batch.mask_row(row);
+            let nvec = &batch.spec.action.nvec;
+            let out = &mut actions[row * len..(row + 1) * len];
+            sample_legal(nvec, mask, self.rng(row), out);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn draws_only_legal_values_and_covers_them_all() {
+        let nvec = [3u32, 2];
+        let mask = [1u8, 0, 1, 0, 1];
+        let mut rng = Rng::seed(7);
+        let mut seen = [[0u32; 3]; 2];
+        for _ in 0..200 {
+            let mut out = [9i32; 2];
+            sample_legal(&nvec, &mask, &mut rng, &mut out);
+            seen[0][out[0] as usize] += 1;
+            seen[1][out[1] as usize] += 1;
+        }
+        assert_eq!(seen[0][1], 0, "value 1 of component 0 is masked");
+        assert!(
+            seen[0][0] > 50 && seen[0][2] > 50,
+            "both legal values drawn: {seen:?}"
+        );
+        assert_eq!(seen[1], [0, 200, 0]);
+    }
+
+    #[test]
+    fn per_cell_layout_repeats_the_components() {
+        let nvec = [2u32];
+        let mask = [0u8, 1, 1, 0];
+        let mut out = [7i32; 2];
+        sample_legal(&nvec, &mask, &mut Rng::seed(1), &mut out);
+        assert_eq!(out, [1, 0]);
+    }
+}

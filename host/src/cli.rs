@@ -1,0 +1,150 @@
+//! The command line. Its shapes are a contract users and tests rely on (DESIGN.md, "CLI").
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+/// A plugin-based game-AI bot host: load a game bridge, play agents in it, check it.
+#[derive(Debug, Parser)]
+#[command(
+    name = "bot-host",
+    version,
+    after_help = "With no subcommand, `bot-host --plugin P [play flags]` plays."
+)]
+pub struct Cli {
+    /// Extra folder to search for plugins (repeatable; searched first).
+    #[arg(long = "plugin-dir", value_name = "DIR", global = true)]
+    pub plugin_dirs: Vec<PathBuf>,
+
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+impl Cli {
+    /// Parse the process arguments; flags without a subcommand mean `play`.
+    pub fn from_env() -> Cli {
+        let args: Vec<std::ffi::OsString> = std::env::args_os().collect();
+        match Cli::try_parse_from(&args) {
+            Ok(cli) => cli,
+            Err(e) if e.kind() == clap::error::ErrorKind::UnknownArgument => {
+                let mut with_play = args.clone();
+                with_play.insert(1.min(args.len()), "play".into());
+                Cli::try_parse_from(&with_play).unwrap_or_else(|_| e.exit())
+            }
+            Err(e) => e.exit(),
+        }
+    }
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Plugins found (name, version, ABI, path), agents, the torch backend.
+    List,
+    /// Conformance and determinism of a bridge (every plugin found when --plugin is left out).
+    Check(CheckArgs),
+    /// Play episodes of agent against opponent and print a results table.
+    Play(PlayArgs),
+}
+
+/// Which game, and how it is configured.
+#[derive(Debug, Clone, Args)]
+pub struct GameArgs {
+    /// Plugin name (searched) or path to a plugin library.
+    #[arg(long, value_name = "P")]
+    pub plugin: String,
+
+    /// A map the bridge knows by name, or a map file.
+    #[arg(long, value_name = "M")]
+    pub map: Option<String>,
+
+    /// A bridge option as KEY=VALUE; VALUE is read as JSON when it parses, else as a string.
+    #[arg(long = "option", value_name = "KEY=VALUE", value_parser = parse_option)]
+    pub options: Vec<(String, serde_json::Value)>,
+
+    /// A Lua scenario file.
+    #[arg(long, value_name = "S")]
+    pub scenario: Option<PathBuf>,
+}
+
+impl GameArgs {
+    /// The bridge's `options` object.
+    pub fn options_json(&self) -> serde_json::Value {
+        let mut m = serde_json::Map::new();
+        for (k, v) in &self.options {
+            m.insert(k.clone(), v.clone());
+        }
+        if let Some(map) = &self.map {
+            m.insert("map".into(), serde_json::Value::String(map.clone()));
+        }
+        serde_json::Value::Object(m)
+    }
+}
+
+fn parse_option(s: &str) -> Result<(String, serde_json::Value), String> {
+    let (k, v) = s
+        .split_once('=')
+        .ok_or_else(|| format!("`{s}` is not KEY=VALUE"))?;
+    if k.is_empty() {
+        return Err(format!("`{s}` has an empty KEY"));
+    }
+    let value = serde_json::from_str(v).unwrap_or_else(|_| serde_json::Value::String(v.into()));
+    Ok((k.to_owned(), value))
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct PlayArgs {
+    #[command(flatten)]
+    pub game: GameArgs,
+
+    /// The agent results are counted for: a bridge bot, a host agent (`random`), or `best`.
+    #[arg(long, value_name = "A")]
+    pub agent: String,
+
+    /// Who plays every other slot (default `random`).
+    #[arg(long, value_name = "B")]
+    pub opponent: Option<String>,
+
+    /// The agent's player slot (0 = first player).
+    #[arg(long, default_value_t = 0, value_name = "N")]
+    pub seat: usize,
+
+    #[arg(long, default_value_t = 10, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub episodes: u64,
+
+    /// Base seed; episode i runs from a seed derived from it and i.
+    #[arg(long, default_value_t = 0, value_name = "N")]
+    pub seed: u64,
+
+    /// Environments stepped together by each worker thread.
+    #[arg(long, default_value_t = 8, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=4096))]
+    pub envs: u64,
+
+    /// Worker threads (default: the machine's cores).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=256))]
+    pub threads: Option<u64>,
+
+    /// Print one machine-readable summary line instead of the table.
+    #[arg(long)]
+    pub json: bool,
+
+    /// Also write one CSV row per episode to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct CheckArgs {
+    /// Plugin name or path; every plugin found when left out.
+    #[arg(long, value_name = "P")]
+    pub plugin: Option<String>,
+
+    #[arg(long, value_name = "M")]
+    pub map: Option<String>,
+
+    #[arg(long = "option", value_name = "KEY=VALUE", value_parser = parse_option)]
+    pub options: Vec<(String, serde_json::Value)>,
+
+    /// Most environment steps per checked trajectory.
+    #[arg(long, default_value_t = 10000, value_name = "N")]
+    pub steps: u64,
+}

@@ -1,0 +1,91 @@
+//! `bot-host play`: episodes of agent against opponent, a progress bar, a results table.
+
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::{Context, bail};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::cli::PlayArgs;
+use crate::lineup::{Lineup, player_count};
+use crate::plugin::SearchPath;
+use crate::report::{Summary, csv, table};
+use crate::runner::{PlaySetup, play};
+
+pub fn run(search: &SearchPath, args: &PlayArgs) -> anyhow::Result<ExitCode> {
+    if let Some(s) = &args.game.scenario {
+        bail!(
+            "--scenario {}: Lua scenarios need the scenario runtime, which this build does not have yet",
+            s.display()
+        );
+    }
+    let plugin = super::load(&args.game.plugin, search)?;
+    let options = args.game.options_json();
+    let players = player_count(&plugin, &options)?;
+    let lineup = Lineup::new(
+        &plugin,
+        players,
+        &args.agent,
+        args.opponent.as_deref(),
+        args.seat,
+    )?;
+    let episodes = args.episodes as usize;
+    let threads = args
+        .threads
+        .map(|t| t as usize)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let envs = (args.envs as usize).min(episodes.div_ceil(threads)).max(1);
+    let setup = PlaySetup {
+        plugin,
+        options,
+        lineup,
+        episodes,
+        seed: args.seed,
+        envs_per_thread: envs,
+        threads: threads.min(episodes),
+    };
+    let progress = if args.json {
+        ProgressBar::hidden()
+    } else {
+        let bar = ProgressBar::new(episodes as u64);
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} episodes ({eta})",
+            )
+            .expect("valid template"),
+        );
+        bar
+    };
+    let start = Instant::now();
+    let results = play(&setup, &progress)?;
+    progress.finish_and_clear();
+    if let Some(path) = &args.csv {
+        std::fs::write(path, csv(&results))
+            .with_context(|| format!("--csv {}: cannot write", path.display()))?;
+    }
+    if args.json {
+        println!("{}", Summary::of(&results).json_line());
+    } else {
+        let names: Vec<String> = setup
+            .lineup
+            .players
+            .iter()
+            .enumerate()
+            .map(|(i, p)| format!("p{i}={}", p.name()))
+            .collect();
+        let title = format!(
+            "{} · {} (seat {}) vs {} · {} episodes · seed {} · {} threads x {} envs · {}",
+            setup.plugin.name(),
+            args.agent,
+            args.seat,
+            args.opponent.as_deref().unwrap_or("random"),
+            episodes,
+            args.seed,
+            setup.threads,
+            setup.envs_per_thread,
+            names.join(" ")
+        );
+        print!("{}", table(&title, &results, start.elapsed()));
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,156 @@
+//! Who drives each player slot of a game: `--agent`, `--opponent` and `--seat` resolved
+//! against a plugin's built-in bots and the host's own agents.
+
+use std::sync::Arc;
+
+use anyhow::{Context, bail};
+use bot_host_policy::{Agent, Random};
+
+use crate::plugin::{Plugin, Pool};
+
+/// Agents the host itself provides for every bridge.
+pub const HOST_AGENTS: &[&str] = &["random"];
+
+/// The driver of one player slot.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum SlotAgent {
+    /// A host agent, by name (`random`, later learners and checkpoints).
+    Host(String),
+    /// A bot built into the bridge, by name.
+    Bridge(String),
+}
+
+impl SlotAgent {
+    pub fn name(&self) -> &str {
+        match self {
+            SlotAgent::Host(n) | SlotAgent::Bridge(n) => n,
+        }
+    }
+}
+
+/// Every slot's driver, plus which slot is "the agent" that results are counted for.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Lineup {
+    pub players: Vec<SlotAgent>,
+    pub agent_player: usize,
+}
+
+/// Resolve one `--agent`/`--opponent` value. Bridge bots win over host agents of the same name,
+/// so a bridge's native `random` is used where it exists.
+pub fn resolve(plugin: &Plugin, name: &str) -> anyhow::Result<SlotAgent> {
+    let d = plugin.describe();
+    let name = if name == "best" {
+        d.best.as_str()
+    } else {
+        name
+    };
+    if d.bots.iter().any(|b| b == name) {
+        return Ok(SlotAgent::Bridge(name.to_owned()));
+    }
+    if HOST_AGENTS.contains(&name) {
+        return Ok(SlotAgent::Host(name.to_owned()));
+    }
+    if std::path::Path::new(name).exists() {
+        bail!(
+            "agent `{name}`: checkpoint agents need a learner, and this build ships none yet \
+             (built-in agents: {})",
+            known(plugin)
+        );
+    }
+    bail!(
+        "unknown agent `{name}` for plugin `{}`; known: {}",
+        d.name,
+        known(plugin)
+    )
+}
+
+fn known(plugin: &Plugin) -> String {
+    let d = plugin.describe();
+    let mut names: Vec<String> = d.bots.clone();
+    names.extend(HOST_AGENTS.iter().map(|s| (*s).to_owned()));
+    names.sort();
+    names.dedup();
+    format!("{}, best (= {})", names.join(", "), d.best)
+}
+
+/// Number of player slots in the plugin's default line-up (probed with a one-env pool).
+pub fn player_count(plugin: &Arc<Plugin>, options: &serde_json::Value) -> anyhow::Result<usize> {
+    let config = serde_json::json!({ "options": options });
+    let pool = Pool::create(plugin, &config, 1)?;
+    Ok(pool.spec().players.len())
+}
+
+impl Lineup {
+    /// `agent` in slot `seat`, `opponent` (default `random`) in every other slot.
+    pub fn new(
+        plugin: &Plugin,
+        players: usize,
+        agent: &str,
+        opponent: Option<&str>,
+        seat: usize,
+    ) -> anyhow::Result<Lineup> {
+        if seat >= players {
+            bail!(
+                "--seat {seat}: `{}` has {players} player slot(s) (0..{})",
+                plugin.name(),
+                players
+            );
+        }
+        if players == 1 && opponent.is_some() {
+            bail!(
+                "--opponent: `{}` is a one-player game in this configuration",
+                plugin.name()
+            );
+        }
+        let a = resolve(plugin, agent).context("--agent")?;
+        let o = resolve(plugin, opponent.unwrap_or("random")).context("--opponent")?;
+        let players = (0..players)
+            .map(|i| if i == seat { a.clone() } else { o.clone() })
+            .collect();
+        Ok(Lineup {
+            players,
+            agent_player: seat,
+        })
+    }
+
+    /// The `players` array of the bridge config.
+    pub fn config_players(&self) -> Vec<String> {
+        self.players
+            .iter()
+            .map(|p| match p {
+                SlotAgent::Host(_) => "host".to_owned(),
+                SlotAgent::Bridge(b) => b.clone(),
+            })
+            .collect()
+    }
+
+    /// The buffer-row index of the agent's slot, when a host agent drives it.
+    pub fn agent_host_row(&self) -> Option<usize> {
+        match self.players[self.agent_player] {
+            SlotAgent::Host(_) => Some(
+                self.players[..self.agent_player]
+                    .iter()
+                    .filter(|p| matches!(p, SlotAgent::Host(_)))
+                    .count(),
+            ),
+            SlotAgent::Bridge(_) => None,
+        }
+    }
+
+    /// Fresh host agents, one per host slot in row order.
+    pub fn make_agents(&self) -> Vec<Box<dyn Agent>> {
+        self.players
+            .iter()
+            .filter_map(|p| match p {
+                SlotAgent::Host(name) => Some(make_host_agent(name)),
+                SlotAgent::Bridge(_) => None,
+            })
+            .collect()
+    }
+}
+
+/// `resolve` admits only names in [`HOST_AGENTS`]; `random` is the one entry today.
+fn make_host_agent(name: &str) -> Box<dyn Agent> {
+    debug_assert!(HOST_AGENTS.contains(&name));
+    Box::new(Random::new())
+}
