@@ -1,12 +1,8 @@
-//! Link libtorch into the `bot-host` binary so that CUDA really links on GPU machines:
-//! `--as-needed` would otherwise drop libtorch_cuda (tch-rs issues #907, #980), and an rpath
-//! lets the binary find libtorch without LD_LIBRARY_PATH.
+//! Link libtorch into `bot-host` so that CUDA really links on GPU machines and the binary
+//! finds libtorch without LD_LIBRARY_PATH (see `agents/nn/libtorch_link.rs`).
+
+include!("../agents/nn/libtorch_link.rs");
 
 fn main() {
-    // torch-sys (links = "tch") exports the folder it linked against.
-    if let Ok(lib) = std::env::var("DEP_TCH_LIBTORCH_LIB") {
-        println!("cargo:rustc-link-arg=-Wl,-rpath={lib}");
-        println!("cargo:rustc-link-arg=-Wl,--no-as-needed");
-        println!("cargo:rustc-link-arg=-ltorch");
-    }
+    emit_libtorch_link_args();
 }

@@ -1,0 +1,1 @@
+//! placeholder: the scenario runtime is being written.
