@@ -6,9 +6,11 @@
 //! know which game they play, and nothing here may depend on a bridge, tch or the host.
 
 pub mod random;
+pub mod vec_env;
 
 pub use bot_host_sdk::EnvSpec;
 pub use random::Random;
+pub use vec_env::{DirectVecEnv, RowOutcome, VecEnv};
 
 /// Observation planes of a batch, in the dtype the spec declares.
 #[derive(Debug, Clone, Copy)]
