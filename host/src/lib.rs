@@ -11,3 +11,4 @@ pub mod lineup;
 pub mod plugin;
 pub mod report;
 pub mod runner;
+pub mod vec_env;

@@ -31,13 +31,21 @@ fn choose(mask: &[u8], nvec: &[u32], rows: usize, rng: &mut Rng, actions: &mut [
     let m = mask.len() / rows;
     let a = actions.len() / rows;
     for r in 0..rows {
-        sample_legal(nvec, &mask[r * m..(r + 1) * m], rng, &mut actions[r * a..(r + 1) * a]);
+        sample_legal(
+            nvec,
+            &mask[r * m..(r + 1) * m],
+            rng,
+            &mut actions[r * a..(r + 1) * a],
+        );
     }
 }
 
 fn done_ids(terminated: &[u8], truncated: &[u8], out: &mut Vec<u32>) {
     out.clear();
-    out.extend((0..terminated.len() as u32).filter(|&i| terminated[i as usize] | truncated[i as usize] != 0));
+    out.extend(
+        (0..terminated.len() as u32)
+            .filter(|&i| terminated[i as usize] | truncated[i as usize] != 0),
+    );
 }
 
 fn bench(c: &mut Criterion) {
@@ -79,7 +87,11 @@ fn bench(c: &mut Criterion) {
                 for _ in 0..STEPS {
                     choose(&pool.buffers.mask, &nvec, batch * 2, &mut rng, &mut actions);
                     pool.step(&ids, black_box(&actions)).unwrap();
-                    done_ids(&pool.buffers.terminated, &pool.buffers.truncated, &mut finished);
+                    done_ids(
+                        &pool.buffers.terminated,
+                        &pool.buffers.truncated,
+                        &mut finished,
+                    );
                     if !finished.is_empty() {
                         let s: Vec<u64> = finished.iter().map(|&i| u64::from(i)).collect();
                         pool.reset(&finished, &s).unwrap();

@@ -7,7 +7,11 @@ use bot_host_tests::{plugin, run, scratch, stderr};
 
 fn assert_clean_failure(o: &std::process::Output, needles: &[&str]) {
     let err = stderr(o);
-    assert_eq!(o.status.code(), Some(2), "exit code 2 (not a crash); stderr: {err}");
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "exit code 2 (not a crash); stderr: {err}"
+    );
     for n in needles {
         assert!(err.contains(n), "stderr should mention {n:?}: {err}");
     }
@@ -19,7 +23,10 @@ fn a_file_that_is_not_a_library() {
     let fake = dir.join("libnotalib.so");
     std::fs::write(&fake, "this is a text file, not an ELF object\n").unwrap();
     let o = run(&["check", "--plugin", fake.to_str().unwrap()]);
-    assert_clean_failure(&o, &[fake.to_str().unwrap(), "not a loadable shared library"]);
+    assert_clean_failure(
+        &o,
+        &[fake.to_str().unwrap(), "not a loadable shared library"],
+    );
     assert!(fake.exists(), "the bad file is left alone");
 }
 
@@ -27,13 +34,22 @@ fn a_file_that_is_not_a_library() {
 fn a_library_without_the_entry_symbol() {
     let lib = plugin("testkit-no-entry");
     let o = run(&["check", "--plugin", lib.to_str().unwrap()]);
-    assert_clean_failure(&o, &[lib.to_str().unwrap(), "no `bot_host_bridge_v1` symbol"]);
+    assert_clean_failure(
+        &o,
+        &[lib.to_str().unwrap(), "no `bot_host_bridge_v1` symbol"],
+    );
 }
 
 #[test]
 fn a_wrong_magic_number() {
     let lib = plugin("testkit-wrong-magic");
-    let o = run(&["play", "--plugin", lib.to_str().unwrap(), "--agent", "random"]);
+    let o = run(&[
+        "play",
+        "--plugin",
+        lib.to_str().unwrap(),
+        "--agent",
+        "random",
+    ]);
     assert_clean_failure(&o, &[lib.to_str().unwrap(), "vtable magic is 0x"]);
 }
 
@@ -43,10 +59,18 @@ fn a_wrong_abi_version_names_both_versions() {
     let o = run(&["check", "--plugin", lib.to_str().unwrap()]);
     assert_clean_failure(
         &o,
-        &[lib.to_str().unwrap(), "ABI version 999", "this host speaks version 1"],
+        &[
+            lib.to_str().unwrap(),
+            "ABI version 999",
+            "this host speaks version 1",
+        ],
     );
     match Plugin::load(&lib) {
-        Err(LoadError::AbiVersion { found: 999, expected: 1, .. }) => {}
+        Err(LoadError::AbiVersion {
+            found: 999,
+            expected: 1,
+            ..
+        }) => {}
         other => panic!("expected an ABI version error, got {other:?}"),
     }
 }
@@ -55,11 +79,26 @@ fn a_wrong_abi_version_names_both_versions() {
 fn a_bridge_that_returns_an_error() {
     let lib = plugin("testkit-faulty");
     let lib_s = lib.to_str().unwrap();
-    let o = run(&["play", "--plugin", lib_s, "--agent", "random", "--option", "fail=create-error"]);
+    let o = run(&[
+        "play",
+        "--plugin",
+        lib_s,
+        "--agent",
+        "random",
+        "--option",
+        "fail=create-error",
+    ]);
     assert_clean_failure(&o, &[lib_s, "create failed", "failed on purpose"]);
     let o = run(&[
-        "play", "--plugin", lib_s, "--agent", "random", "--option", "fail=step-error",
-        "--option", "after=3",
+        "play",
+        "--plugin",
+        lib_s,
+        "--agent",
+        "random",
+        "--option",
+        "fail=step-error",
+        "--option",
+        "after=3",
     ]);
     assert_clean_failure(&o, &[lib_s, "step failed", "step failed on purpose"]);
 }
@@ -69,10 +108,26 @@ fn a_bridge_that_panics_inside_step() {
     let lib = plugin("testkit-faulty");
     let lib_s = lib.to_str().unwrap();
     let o = run(&[
-        "play", "--plugin", lib_s, "--agent", "random", "--episodes", "3", "--option",
-        "fail=step-panic", "--option", "after=5",
+        "play",
+        "--plugin",
+        lib_s,
+        "--agent",
+        "random",
+        "--episodes",
+        "3",
+        "--option",
+        "fail=step-panic",
+        "--option",
+        "after=5",
     ]);
-    assert_clean_failure(&o, &[lib_s, "step panicked in the bridge", "step panicked on purpose"]);
+    assert_clean_failure(
+        &o,
+        &[
+            lib_s,
+            "step panicked in the bridge",
+            "step panicked on purpose",
+        ],
+    );
 }
 
 #[test]
@@ -93,7 +148,10 @@ fn a_panic_poisons_only_its_pool_and_the_host_carries_on() {
     let mut other = Pool::create(&p, &healthy, 1).unwrap();
     other.reset(&[0], &[3]).unwrap();
     other.step(&[0], &[1]).unwrap();
-    assert_eq!(other.buffers.vector[0], 1.0, "a fresh pool of the same plugin works");
+    assert_eq!(
+        other.buffers.vector[0], 1.0,
+        "a fresh pool of the same plugin works"
+    );
 }
 
 #[test]
@@ -101,21 +159,37 @@ fn a_panic_inside_create_is_an_error_too() {
     let p = Plugin::load(&plugin("testkit-faulty")).unwrap();
     let cfg = serde_json::json!({ "options": { "fail": "create-panic" } });
     let e = Pool::create(&p, &cfg, 1).unwrap_err();
-    assert!(e.is_panic() && e.message.contains("create panicked on purpose"), "{e}");
+    assert!(
+        e.is_panic() && e.message.contains("create panicked on purpose"),
+        "{e}"
+    );
 }
 
 #[test]
 fn an_unknown_plugin_name_lists_what_was_searched() {
     let dir = scratch("search");
     let o = bot_host_tests::bot_host()
-        .args(["play", "--plugin", "nosuchgame", "--agent", "random", "--plugin-dir"])
+        .args([
+            "play",
+            "--plugin",
+            "nosuchgame",
+            "--agent",
+            "random",
+            "--plugin-dir",
+        ])
         .arg(&dir)
         .output()
         .unwrap();
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("plugin `nosuchgame` not found; searched:"), "{err}");
-    assert!(err.contains(&dir.join("libnosuchgame.so").display().to_string()), "{err}");
+    assert!(
+        err.contains("plugin `nosuchgame` not found; searched:"),
+        "{err}"
+    );
+    assert!(
+        err.contains(&dir.join("libnosuchgame.so").display().to_string()),
+        "{err}"
+    );
 }
 
 #[test]
@@ -131,11 +205,21 @@ fn the_plugin_path_variable_is_searched() {
 
 #[test]
 fn bad_flags_get_clap_errors() {
-    let o = run(&["play", "--plugin", "linewars", "--agent", "random", "--episodes", "0"]);
+    let o = run(&[
+        "play",
+        "--plugin",
+        "linewars",
+        "--agent",
+        "random",
+        "--episodes",
+        "0",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--episodes"), "{}", stderr(&o));
     let o = run(&["play", "--plugin", "linewars"]);
     assert!(stderr(&o).contains("--agent"), "{}", stderr(&o));
-    let o = run(&["play", "--plugin", "linewars", "--agent", "random", "--option", "novalue"]);
+    let o = run(&[
+        "play", "--plugin", "linewars", "--agent", "random", "--option", "novalue",
+    ]);
     assert!(stderr(&o).contains("is not KEY=VALUE"), "{}", stderr(&o));
 }

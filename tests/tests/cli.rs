@@ -18,7 +18,10 @@ fn list_shows_linewars_with_its_version_and_abi_and_the_torch_backend() {
     assert_eq!(cols[2], "1", "ABI column: {line}");
     assert!(cols[3].ends_with("liblinewars.so"), "{line}");
     assert!(out.contains("torch: libtorch 2.13.0"), "{out}");
-    assert!(out.contains("device cpu") || out.contains("device cuda:0"), "{out}");
+    assert!(
+        out.contains("device cpu") || out.contains("device cuda:0"),
+        "{out}"
+    );
 }
 
 #[test]
@@ -27,7 +30,12 @@ fn check_passes_on_linewars() {
     let out = stdout(&o);
     assert!(o.status.success(), "{out}{}", stderr(&o));
     assert!(!out.contains("FAIL"), "{out}");
-    for item in ["same seed, two pools", "same seed, batch 1", "same seed, 2 threads", "step after done"] {
+    for item in [
+        "same seed, two pools",
+        "same seed, batch 1",
+        "same seed, 2 threads",
+        "step after done",
+    ] {
         assert!(out.contains(item), "{item} missing:\n{out}");
     }
 }
@@ -35,40 +43,86 @@ fn check_passes_on_linewars() {
 #[test]
 fn play_prints_the_documented_json_summary_line() {
     let o = run(&[
-        "play", "--plugin", "linewars", "--agent", "random", "--opponent", "expert", "--episodes",
-        "20", "--json",
+        "play",
+        "--plugin",
+        "linewars",
+        "--agent",
+        "random",
+        "--opponent",
+        "expert",
+        "--episodes",
+        "20",
+        "--json",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     assert_eq!(out.lines().count(), 1, "exactly one line: {out}");
     let s = summary(&o);
     let keys: Vec<&str> = s.as_object().unwrap().keys().map(|k| k.as_str()).collect();
-    let mut want = ["episodes", "wins", "losses", "draws", "mean_return", "mean_cost", "steps"];
+    let mut want = [
+        "episodes",
+        "wins",
+        "losses",
+        "draws",
+        "mean_return",
+        "mean_cost",
+        "steps",
+    ];
     let mut got = keys.clone();
     got.sort();
     want.sort();
     assert_eq!(got, want, "{out}");
-    assert!(out.starts_with(r#"{"episodes":20,"wins":"#), "field order: {out}");
+    assert!(
+        out.starts_with(r#"{"episodes":20,"wins":"#),
+        "field order: {out}"
+    );
     let n = |k: &str| s[k].as_u64().unwrap();
     assert_eq!(n("wins") + n("losses") + n("draws"), 20);
     assert!(n("steps") >= 20, "{out}");
-    assert!(s["mean_return"].is_number() && s["mean_cost"].is_number(), "{out}");
+    assert!(
+        s["mean_return"].is_number() && s["mean_cost"].is_number(),
+        "{out}"
+    );
 }
 
 #[test]
 fn results_do_not_depend_on_threads_or_batching() {
     let args = |threads: &str, envs: &str| {
         run(&[
-            "play", "--plugin", "linewars", "--agent", "random", "--opponent", "expert",
-            "--episodes", "6", "--seed", "42", "--json", "--threads", threads, "--envs", envs,
+            "play",
+            "--plugin",
+            "linewars",
+            "--agent",
+            "random",
+            "--opponent",
+            "expert",
+            "--episodes",
+            "6",
+            "--seed",
+            "42",
+            "--json",
+            "--threads",
+            threads,
+            "--envs",
+            envs,
         ])
     };
     let one = stdout(&args("1", "1"));
     let many = stdout(&args("2", "3"));
     assert_eq!(one, many);
     let other_seed = stdout(&run(&[
-        "play", "--plugin", "linewars", "--agent", "random", "--opponent", "expert",
-        "--episodes", "6", "--seed", "43", "--json",
+        "play",
+        "--plugin",
+        "linewars",
+        "--agent",
+        "random",
+        "--opponent",
+        "expert",
+        "--episodes",
+        "6",
+        "--seed",
+        "43",
+        "--json",
     ]));
     assert_ne!(one, other_seed, "the seed matters");
 }
@@ -76,13 +130,23 @@ fn results_do_not_depend_on_threads_or_batching() {
 #[test]
 fn no_subcommand_means_play_and_best_names_the_expert() {
     let o = run(&[
-        "--plugin", "linewars", "--agent", "best", "--opponent", "random", "--episodes", "2",
+        "--plugin",
+        "linewars",
+        "--agent",
+        "best",
+        "--opponent",
+        "random",
+        "--episodes",
+        "2",
         "--json",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let s = summary(&o);
     assert_eq!(s["episodes"], 2);
-    assert!(s["mean_return"].is_null(), "a bridge bot has no host-side return");
+    assert!(
+        s["mean_return"].is_null(),
+        "a bridge bot has no host-side return"
+    );
 }
 
 #[test]
@@ -90,8 +154,19 @@ fn the_table_names_the_lineup_and_csv_gets_one_row_per_episode() {
     let dir = scratch("csv");
     let csv = dir.join("episodes.csv");
     let o = run(&[
-        "play", "--plugin", "linewars", "--agent", "random", "--opponent", "expert", "--seat",
-        "1", "--episodes", "3", "--csv", csv.to_str().unwrap(),
+        "play",
+        "--plugin",
+        "linewars",
+        "--agent",
+        "random",
+        "--opponent",
+        "expert",
+        "--seat",
+        "1",
+        "--episodes",
+        "3",
+        "--csv",
+        csv.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
@@ -109,17 +184,28 @@ fn unknown_agents_and_seats_are_refused_with_the_known_names() {
     let o = run(&["play", "--plugin", "linewars", "--agent", "alphastar"]);
     assert_eq!(o.status.code(), Some(2));
     let err = stderr(&o);
-    assert!(err.contains("unknown agent `alphastar`") && err.contains("expert") && err.contains("random"), "{err}");
-    let o = run(&["play", "--plugin", "linewars", "--agent", "random", "--seat", "5"]);
+    assert!(
+        err.contains("unknown agent `alphastar`")
+            && err.contains("expert")
+            && err.contains("random"),
+        "{err}"
+    );
+    let o = run(&[
+        "play", "--plugin", "linewars", "--agent", "random", "--seat", "5",
+    ]);
     assert!(stderr(&o).contains("--seat 5"), "{}", stderr(&o));
 }
 
 #[test]
 fn bad_bridge_options_name_the_option() {
-    let o = run(&["play", "--plugin", "linewars", "--agent", "random", "--option", "warp=9"]);
+    let o = run(&[
+        "play", "--plugin", "linewars", "--agent", "random", "--option", "warp=9",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("warp"), "{}", stderr(&o));
-    let o = run(&["play", "--plugin", "linewars", "--agent", "random", "--map", "7x7x7"]);
+    let o = run(&[
+        "play", "--plugin", "linewars", "--agent", "random", "--map", "7x7x7",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("7x7x7"), "{}", stderr(&o));
 }

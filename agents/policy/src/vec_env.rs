@@ -18,6 +18,27 @@ pub enum RowOutcome {
     Draw,
 }
 
+impl RowOutcome {
+    /// The outcome for a slot that plays as `player`, given whether the env's episode ended on
+    /// this step and the winner its `GAME_OVER` event named (-1 or none: a draw).
+    pub fn of(done: bool, winner: Option<i32>, player: i32) -> RowOutcome {
+        match (done, winner) {
+            (false, _) => RowOutcome::Running,
+            (true, Some(w)) if w == player => RowOutcome::Win,
+            (true, Some(w)) if w >= 0 => RowOutcome::Loss,
+            (true, _) => RowOutcome::Draw,
+        }
+    }
+}
+
+/// The winner named by a `GAME_OVER` event among `events`, if any.
+pub fn winner(events: &[bot_host_sdk::Event]) -> Option<i32> {
+    events
+        .iter()
+        .find(|e| e.kind == event_kind::GAME_OVER)
+        .map(|e| e.player)
+}
+
 /// A vector of environments that reset themselves when an episode ends (Gymnasium's
 /// same-step auto-reset: after a terminal step the observation is the next episode's first).
 pub trait VecEnv {
@@ -109,19 +130,9 @@ impl<B: Bridge> VecEnv for DirectVecEnv<B> {
         let slots = self.slot_players.len();
         for env in 0..self.ids.len() {
             let done = self.pool.terminated[env] != 0 || self.pool.truncated[env] != 0;
-            let winner = self
-                .pool
-                .env_events(env)
-                .iter()
-                .find(|e| e.kind == event_kind::GAME_OVER)
-                .map(|e| e.player);
+            let winner = winner(self.pool.env_events(env));
             for (s, &player) in self.slot_players.iter().enumerate() {
-                self.outcomes[env * slots + s] = match (done, winner) {
-                    (false, _) => RowOutcome::Running,
-                    (true, Some(w)) if w == player => RowOutcome::Win,
-                    (true, Some(w)) if w >= 0 => RowOutcome::Loss,
-                    (true, _) => RowOutcome::Draw,
-                };
+                self.outcomes[env * slots + s] = RowOutcome::of(done, winner, player);
             }
         }
         Ok(())
