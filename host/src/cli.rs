@@ -44,6 +44,33 @@ pub enum Command {
     Check(CheckArgs),
     /// Play episodes of agent against opponent and print a results table.
     Play(PlayArgs),
+    /// Serve an agent to an outside game engine (microRTS: the TCP server its SocketAI joins).
+    Serve(ServeArgs),
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct ServeArgs {
+    #[command(flatten)]
+    pub game: GameArgs,
+
+    /// The agent that plays the served games.
+    #[arg(long, value_name = "A")]
+    pub agent: String,
+
+    /// Address to listen on.
+    #[arg(long, default_value = "127.0.0.1", value_name = "H")]
+    pub host: String,
+
+    #[arg(long, default_value_t = 9898, value_name = "PORT")]
+    pub port: u16,
+
+    /// Stop after N games (default: serve until killed).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub games: Option<u64>,
+
+    /// Print one JSON summary line at the end instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Which game, and how it is configured.
@@ -64,6 +91,33 @@ pub struct GameArgs {
     /// A Lua scenario file.
     #[arg(long, value_name = "S")]
     pub scenario: Option<PathBuf>,
+
+    /// Write one line per game cycle (the bridge's trace format) to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub trace: Option<PathBuf>,
+
+    /// Attach to a running game server (SC2) at HOST:PORT instead of launching one.
+    #[arg(long, value_name = "HOST:PORT")]
+    pub connect: Option<String>,
+
+    /// AI Arena ladder flags, accepted exactly as the ladder passes them.
+    #[command(flatten)]
+    pub ladder: LadderArgs,
+}
+
+/// The flags an AI Arena / sc2ai ladder manager starts a bot with.
+#[derive(Debug, Clone, Default, Args)]
+pub struct LadderArgs {
+    #[arg(long = "LadderServer", value_name = "HOST")]
+    pub ladder_server: Option<String>,
+    #[arg(long = "GamePort", value_name = "PORT")]
+    pub game_port: Option<u16>,
+    #[arg(long = "StartPort", value_name = "PORT")]
+    pub start_port: Option<u16>,
+    #[arg(long = "OpponentId", value_name = "ID")]
+    pub opponent_id: Option<String>,
+    #[arg(long = "RealTime")]
+    pub realtime: bool,
 }
 
 impl GameArgs {
@@ -73,8 +127,33 @@ impl GameArgs {
         for (k, v) in &self.options {
             m.insert(k.clone(), v.clone());
         }
+        let mut put = |k: &str, v: serde_json::Value| {
+            m.insert(k.to_owned(), v);
+        };
         if let Some(map) = &self.map {
-            m.insert("map".into(), serde_json::Value::String(map.clone()));
+            put("map", map.as_str().into());
+        }
+        if let Some(t) = &self.trace {
+            put("trace", t.display().to_string().into());
+        }
+        if let Some(c) = &self.connect {
+            put("connect", c.as_str().into());
+        }
+        let l = &self.ladder;
+        if let Some(v) = &l.ladder_server {
+            put("ladder_server", v.as_str().into());
+        }
+        if let Some(v) = l.game_port {
+            put("game_port", v.into());
+        }
+        if let Some(v) = l.start_port {
+            put("start_port", v.into());
+        }
+        if let Some(v) = &l.opponent_id {
+            put("opponent_id", v.as_str().into());
+        }
+        if l.realtime {
+            put("realtime", true.into());
         }
         serde_json::Value::Object(m)
     }

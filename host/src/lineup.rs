@@ -18,12 +18,15 @@ pub enum SlotAgent {
     Host(String),
     /// A bot built into the bridge, by name.
     Bridge(String),
+    /// The outside world (a Java engine, a game client) joins through the bridge.
+    External,
 }
 
 impl SlotAgent {
     pub fn name(&self) -> &str {
         match self {
             SlotAgent::Host(n) | SlotAgent::Bridge(n) => n,
+            SlotAgent::External => "external",
         }
     }
 }
@@ -120,6 +123,7 @@ impl Lineup {
             .map(|p| match p {
                 SlotAgent::Host(_) => "host".to_owned(),
                 SlotAgent::Bridge(b) => b.clone(),
+                SlotAgent::External => "external".to_owned(),
             })
             .collect()
     }
@@ -133,7 +137,7 @@ impl Lineup {
                     .filter(|p| matches!(p, SlotAgent::Host(_)))
                     .count(),
             ),
-            SlotAgent::Bridge(_) => None,
+            SlotAgent::Bridge(_) | SlotAgent::External => None,
         }
     }
 
@@ -143,7 +147,7 @@ impl Lineup {
             .iter()
             .filter_map(|p| match p {
                 SlotAgent::Host(name) => Some(make_host_agent(name)),
-                SlotAgent::Bridge(_) => None,
+                SlotAgent::Bridge(_) | SlotAgent::External => None,
             })
             .collect()
     }

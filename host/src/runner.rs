@@ -73,7 +73,7 @@ pub fn play(setup: &PlaySetup, progress: &ProgressBar) -> Result<Vec<EpisodeResu
         let workers: Vec<_> = (0..threads)
             .map(|_| scope.spawn(|| worker(setup, &next, progress)))
             .collect();
-        let mut all = Vec::with_capacity(setup.episodes);
+        let mut all = Vec::with_capacity(setup.episodes.min(4096));
         let mut first_error = None;
         for w in workers {
             match w.join().expect("runner worker panicked") {

@@ -3,6 +3,7 @@
 mod check;
 mod list;
 mod play;
+mod serve;
 
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -20,6 +21,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::List) => list::run(&search),
         Some(Command::Check(args)) => check::run(&search, &args),
         Some(Command::Play(args)) => play::run(&search, &args),
+        Some(Command::Serve(args)) => serve::run(&search, &args),
         None => bail!("nothing to do: give a subcommand, or --plugin P to play (see --help)"),
     }
 }
