@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use anyhow::{Context, bail};
 use bot_host_policy::{Agent, Random};
+use bot_host_sdk::PlayerSlot;
 
 use crate::plugin::{Plugin, Pool};
 
@@ -76,11 +77,19 @@ fn known(plugin: &Plugin) -> String {
     format!("{}, best (= {})", names.join(", "), d.best)
 }
 
-/// Number of player slots in the plugin's default line-up (probed with a one-env pool).
-pub fn player_count(plugin: &Arc<Plugin>, options: &serde_json::Value) -> anyhow::Result<usize> {
+/// The player slots of the plugin's default line-up (probed with a one-env pool).
+pub fn default_players(
+    plugin: &Arc<Plugin>,
+    options: &serde_json::Value,
+) -> anyhow::Result<Vec<PlayerSlot>> {
     let config = serde_json::json!({ "options": options });
     let pool = Pool::create(plugin, &config, 1)?;
-    Ok(pool.spec().players.len())
+    Ok(pool.spec().players.clone())
+}
+
+/// Number of player slots in the plugin's default line-up.
+pub fn player_count(plugin: &Arc<Plugin>, options: &serde_json::Value) -> anyhow::Result<usize> {
+    Ok(default_players(plugin, options)?.len())
 }
 
 impl Lineup {

@@ -8,10 +8,11 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use bot_host_policy::{Agent, Random};
+use bot_host_sdk::spec::SlotDriver;
 use bot_host_sdk::{ActionLayout, EnvSpec};
 
 use crate::cli::CheckArgs;
-use crate::lineup::{HOST_AGENTS, player_count};
+use crate::lineup::{HOST_AGENTS, default_players};
 use crate::plugin::{LoadError, Plugin, Pool, SearchPath};
 use crate::runner::episode_seed;
 
@@ -95,8 +96,8 @@ pub fn check_plugin(plugin: &Arc<Plugin>, options: &serde_json::Value, steps: u6
     let mut items: Vec<(&'static str, Outcome)> = Vec::new();
     let name = format!("{} ({})", plugin.name(), plugin.path().display());
     items.push(("describe", check_describe(plugin)));
-    let players = match player_count(plugin, options) {
-        Ok(n) => n,
+    let defaults = match default_players(plugin, options) {
+        Ok(p) => p,
         Err(e) => {
             items.push(("create", Err(format!("{e:#}"))));
             return CheckReport {
@@ -105,7 +106,16 @@ pub fn check_plugin(plugin: &Arc<Plugin>, options: &serde_json::Value, steps: u6
             };
         }
     };
-    let all_host = serde_json::json!({ "players": vec!["host"; players], "options": options });
+    // Every slot the host may drive is driven by the host; outside-world slots stay outside.
+    let lineup: Vec<&str> = defaults
+        .iter()
+        .map(|p| match p.driver {
+            SlotDriver::External => "external",
+            _ => "host",
+        })
+        .collect();
+    let players = lineup.iter().filter(|&&d| d == "host").count();
+    let all_host = serde_json::json!({ "players": lineup, "options": options });
     let envs = 4;
     let mut pool = match Pool::create(plugin, &all_host, envs) {
         Ok(p) => p,
@@ -163,7 +173,10 @@ pub fn check_plugin(plugin: &Arc<Plugin>, options: &serde_json::Value, steps: u6
             .map(|v| format!("{} bytes of JSON", v.to_string().len()))
             .map_err(|e| e.to_string()),
     ));
-    items.push(("built-in bots", check_bots(plugin, players, options, steps)));
+    items.push((
+        "built-in bots",
+        check_bots(plugin, defaults.len(), options, steps),
+    ));
     drop(pool);
     items.push(("create/destroy", check_create_destroy(plugin, &all_host)));
     CheckReport {

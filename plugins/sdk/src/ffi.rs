@@ -64,8 +64,10 @@ fn view(s: &str) -> StrView {
 
 unsafe extern "C" fn describe<B: Bridge>() -> StrView {
     static DESCRIBE: OnceLock<String> = OnceLock::new();
-    let text = DESCRIBE.get_or_init(|| {
-        match catch_unwind(|| serde_json::to_string(&B::describe())) {
+    let text =
+        DESCRIBE.get_or_init(
+            || {
+                match catch_unwind(|| serde_json::to_string(&B::describe())) {
             Ok(Ok(json)) => json,
             Ok(Err(e)) => serde_json::json!({ "error": format!("describe: {e}") }).to_string(),
             Err(p) => {
@@ -73,7 +75,8 @@ unsafe extern "C" fn describe<B: Bridge>() -> StrView {
                     .to_string()
             }
         }
-    });
+            },
+        );
     view(text)
 }
 

@@ -1,0 +1,1 @@
+//! placeholder: the microrts bridge is being written.
