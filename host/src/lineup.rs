@@ -4,13 +4,13 @@
 use std::sync::Arc;
 
 use anyhow::{Context, bail};
-use bot_host_policy::{Agent, Random};
+use bot_host_policy::{Agent, Random, Uniform};
 use bot_host_sdk::PlayerSlot;
 
 use crate::plugin::{Plugin, Pool};
 
 /// Agents the host itself provides for every bridge.
-pub const HOST_AGENTS: &[&str] = &["random"];
+pub const HOST_AGENTS: &[&str] = &["random", "uniform"];
 
 /// The driver of one player slot.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -162,8 +162,10 @@ impl Lineup {
     }
 }
 
-/// `resolve` admits only names in [`HOST_AGENTS`]; `random` is the one entry today.
+/// `resolve` admits only names in [`HOST_AGENTS`].
 fn make_host_agent(name: &str) -> Box<dyn Agent> {
-    debug_assert!(HOST_AGENTS.contains(&name));
-    Box::new(Random::new())
+    match name {
+        "uniform" => Box::new(Uniform::new()),
+        _ => Box::new(Random::new()),
+    }
 }

@@ -49,6 +49,7 @@ pub fn ensure_built() {
 const PACKAGES: &[&str] = &[
     "bot-host",
     "linewars",
+    "elf",
     "testkit-faulty",
     "testkit-wrong-magic",
     "testkit-wrong-abi",

@@ -1,15 +1,16 @@
 //! The agent side of the common observation/action adapter.
 //!
 //! This crate owns the [`Agent`] trait every bot in the host implements (scripted, learned,
-//! random), the [`Batch`] view of the host's buffers an agent reads, and the [`Random`] agent
-//! (uniform over legal actions). Agents see an `EnvSpec` and batches of rows: they must never
-//! know which game they play, and nothing here may depend on a bridge, tch or the host.
+//! random), the [`Batch`] view of the host's buffers an agent reads, and the [`Random`]
+//! (uniform over legal actions) and [`Uniform`] (uniform over all actions) agents. Agents see an
+//! `EnvSpec` and batches of rows: they must never know which game they play, and nothing here
+//! may depend on a bridge, tch or the host.
 
 pub mod random;
 pub mod vec_env;
 
 pub use bot_host_sdk::EnvSpec;
-pub use random::Random;
+pub use random::{Random, Uniform};
 pub use vec_env::{DirectVecEnv, RowOutcome, VecEnv};
 
 /// Observation planes of a batch, in the dtype the spec declares.

@@ -1,27 +1,54 @@
-//! The random agent: for every action component (of every cell), a value drawn uniformly
-//! among those the mask marks legal. Seeded per episode, so play is reproducible.
+//! The random agents, seeded per episode so play is reproducible:
+//! - [`Random`] (`random`): for every action component (of every cell), a value drawn
+//!   uniformly among those the mask marks legal;
+//! - [`Uniform`] (`uniform`): a value drawn uniformly among all of a component's values, legal
+//!   or not, as the random players of the original games did (they had no masks; the game
+//!   then refuses the illegal order). Use it to reproduce the originals' figures.
 
 use bot_host_sdk::Rng;
 use bot_host_sdk::rng::mix_seed;
 
 use crate::{Agent, Batch};
 
+/// One generator per batch row, reseeded at each episode start.
+#[derive(Debug, Default)]
+struct RowRngs(Vec<Rng>);
+
+impl RowRngs {
+    fn get(&mut self, row: usize) -> &mut Rng {
+        while self.0.len() <= row {
+            let seed = mix_seed(self.0.len() as u64);
+            self.0.push(Rng::seed(seed));
+        }
+        &mut self.0[row]
+    }
+
+    fn reset(&mut self, row: usize, seed: u64) {
+        *self.get(row) = Rng::seed(mix_seed(seed ^ 0x5241_4E44));
+    }
+}
+
+/// Uniform over legal actions.
 #[derive(Debug, Default)]
 pub struct Random {
-    rngs: Vec<Rng>,
+    rngs: RowRngs,
 }
 
 impl Random {
     pub fn new() -> Self {
         Random::default()
     }
+}
 
-    fn rng(&mut self, row: usize) -> &mut Rng {
-        while self.rngs.len() <= row {
-            let seed = mix_seed(self.rngs.len() as u64);
-            self.rngs.push(Rng::seed(seed));
-        }
-        &mut self.rngs[row]
+/// Uniform over all actions, ignoring the mask.
+#[derive(Debug, Default)]
+pub struct Uniform {
+    rngs: RowRngs,
+}
+
+impl Uniform {
+    pub fn new() -> Self {
+        Uniform::default()
     }
 }
 
@@ -54,7 +81,7 @@ impl Agent for Random {
     }
 
     fn reset(&mut self, row: usize, seed: u64) {
-        *self.rng(row) = Rng::seed(mix_seed(seed ^ 0x5241_4E44));
+        self.rngs.reset(row, seed);
     }
 
     fn act(&mut self, batch: &Batch<'_>, rows: &[usize], actions: &mut [i32]) {
@@ -63,7 +90,28 @@ impl Agent for Random {
             let mask = batch.mask_row(row);
             let nvec = &batch.spec.action.nvec;
             let out = &mut actions[row * len..(row + 1) * len];
-            sample_legal(nvec, mask, self.rng(row), out);
+            sample_legal(nvec, mask, self.rngs.get(row), out);
+        }
+    }
+}
+
+impl Agent for Uniform {
+    fn name(&self) -> &str {
+        "uniform"
+    }
+
+    fn reset(&mut self, row: usize, seed: u64) {
+        self.rngs.reset(row, seed);
+    }
+
+    fn act(&mut self, batch: &Batch<'_>, rows: &[usize], actions: &mut [i32]) {
+        let nvec = &batch.spec.action.nvec;
+        let len = batch.spec.action.len();
+        for &row in rows {
+            let rng = self.rngs.get(row);
+            for (i, a) in actions[row * len..(row + 1) * len].iter_mut().enumerate() {
+                *a = rng.below(nvec[i % nvec.len()] as usize) as i32;
+            }
         }
     }
 }

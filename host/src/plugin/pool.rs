@@ -49,6 +49,8 @@ pub struct Buffers {
     pub events: Vec<Event>,
     pub event_counts: Vec<u32>,
     pub events_per_env: usize,
+    /// The spec's plane dtype (both plane buffers are empty when no slot is host-driven).
+    dtype_f32: bool,
 }
 
 impl Buffers {
@@ -71,11 +73,12 @@ impl Buffers {
             events: vec![Event::default(); num_envs * spec.max_events_per_step],
             event_counts: vec![0; num_envs],
             events_per_env: spec.max_events_per_step,
+            dtype_f32: spec.planes.dtype == Dtype::F32,
         }
     }
 
     fn abi(&mut self) -> StepBuffers {
-        let f32_planes = self.planes_u8.is_empty() && !self.planes_f32.is_empty();
+        let f32_planes = self.dtype_f32;
         let (planes, planes_len) = if f32_planes {
             (self.planes_f32.as_mut_ptr().cast(), self.planes_f32.len())
         } else {

@@ -1,0 +1,199 @@
+//! A game with its two seats: who decides for each player and when (games.md §3.5).
+//!
+//! A host seat decides once per [`Match::step`], at the first of its `frame_skip` ticks;
+//! `simple` and `hitandrun` decide every `bot_frame_skip` ticks, `random` every `frame_skip`
+//! ticks (tick % N == 0, as ELF's `NeedAct`). Within a tick the players decide in game order.
+
+use bot_host_sdk::Rng;
+use bot_host_sdk::rng::mix_seed;
+
+use crate::actions::{RuleActor, single};
+use crate::bots::{self, BotKind};
+use crate::game::{Game, NUM_PLAYERS, Rules};
+use crate::mapgen::{GEN_SIZE, MapSpec};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Seat {
+    Host,
+    Bot(BotKind),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum MapSource {
+    /// ELF's seeded generation.
+    Generated {
+        starting_units: bool,
+    },
+    Fixed(MapSpec),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct MatchConfig {
+    pub seats: [Seat; NUM_PLAYERS],
+    /// Ticks per host decision (and the `random` bot's decision interval).
+    pub frame_skip: i32,
+    /// Decision interval of `simple` and `hitandrun`.
+    pub bot_frame_skip: i32,
+    /// The rule actor sees every enemy unit and knows the enemy base (ELF's partial cheat).
+    pub cheat: bool,
+    pub rules: Rules,
+    pub map: MapSource,
+    /// Which actions count as legal (for the host's mask and the `random` bot).
+    pub mask: MaskKind,
+}
+
+/// How the action mask is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MaskKind {
+    /// An action is legal when it would give at least one order that `idle` would not.
+    Effective,
+    /// All nine actions are always legal (ELF has no mask).
+    All,
+}
+
+impl Default for MatchConfig {
+    fn default() -> Self {
+        MatchConfig {
+            seats: [Seat::Host, Seat::Bot(BotKind::Simple)],
+            frame_skip: 50,
+            bot_frame_skip: 20,
+            cheat: true,
+            rules: Rules::default(),
+            map: MapSource::Generated {
+                starting_units: true,
+            },
+            mask: MaskKind::Effective,
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct Match {
+    pub cfg: MatchConfig,
+    pub game: Game,
+    pub actor: RuleActor,
+    rngs: [Rng; NUM_PLAYERS],
+    /// The last action each random bot chose (for inspection).
+    pub last_random: [Option<usize>; NUM_PLAYERS],
+}
+
+impl Match {
+    pub fn new(mut cfg: MatchConfig) -> Self {
+        cfg.frame_skip = cfg.frame_skip.max(1);
+        cfg.bot_frame_skip = cfg.bot_frame_skip.max(1);
+        // No cheating means players do not know all either: attacks into the fog drop.
+        cfg.rules.know_all = cfg.rules.know_all && cfg.cheat;
+        let (w, h) = match &cfg.map {
+            MapSource::Generated { .. } => (GEN_SIZE, GEN_SIZE),
+            MapSource::Fixed(s) => (s.width, s.height),
+        };
+        Match {
+            game: Game::new(w, h, cfg.rules.clone()),
+            actor: RuleActor::default(),
+            rngs: [Rng::seed(0), Rng::seed(0)],
+            last_random: [None; NUM_PLAYERS],
+            cfg,
+        }
+    }
+
+    /// Start a new game from `seed`.
+    pub fn reset(&mut self, seed: u64) {
+        let mut map_rng = Rng::seed(seed);
+        match &self.cfg.map {
+            MapSource::Generated { starting_units } => {
+                self.game.generate(&mut map_rng, *starting_units)
+            }
+            MapSource::Fixed(spec) => self.game.setup(spec),
+        }
+        for (p, r) in self.rngs.iter_mut().enumerate() {
+            *r = Rng::seed(mix_seed(seed ^ (0xB07 + p as u64)));
+        }
+        self.last_random = [None; NUM_PLAYERS];
+    }
+
+    fn bot_interval(&self, kind: BotKind) -> i32 {
+        match kind {
+            BotKind::Random => self.cfg.frame_skip,
+            _ => self.cfg.bot_frame_skip,
+        }
+    }
+
+    /// Decisions of one tick: `host_actions[p]` for host seats (None = no decision now).
+    fn decide(&mut self, host_actions: [Option<usize>; NUM_PLAYERS]) {
+        let cheat = self.cfg.cheat;
+        for (p, host_action) in host_actions.into_iter().enumerate() {
+            match self.cfg.seats[p] {
+                Seat::Host => {
+                    if let Some(a) = host_action {
+                        bots::act(&mut self.game, &mut self.actor, p as u8, cheat, &single(a));
+                    }
+                }
+                Seat::Bot(kind) => {
+                    if self.game.tick % self.bot_interval(kind) == 0 {
+                        let chosen = bots::bot_decide(
+                            kind,
+                            &mut self.game,
+                            &mut self.actor,
+                            p as u8,
+                            cheat,
+                            self.cfg.mask == MaskKind::All,
+                            &mut self.rngs[p],
+                        );
+                        if chosen.is_some() {
+                            self.last_random[p] = chosen;
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The mask of `player`'s nine actions now.
+    pub fn mask(&mut self, player: u8, out: &mut [u8]) {
+        match self.cfg.mask {
+            MaskKind::All => out.fill(1),
+            MaskKind::Effective => {
+                self.actor.gather_info(&self.game, player, self.cfg.cheat);
+                self.actor.effective_mask(&self.game, out);
+            }
+        }
+    }
+
+    /// One tick with bot decisions only.
+    pub fn tick(&mut self) {
+        if self.game.is_over() {
+            return;
+        }
+        self.decide([None; NUM_PLAYERS]);
+        self.game.run_tick();
+    }
+
+    /// One environment step: host decisions now, then up to `frame_skip` ticks.
+    /// `actions[p]` is read for host seats only. Returns the ticks run.
+    pub fn step(&mut self, actions: [usize; NUM_PLAYERS]) -> i32 {
+        let mut n = 0;
+        while n < self.cfg.frame_skip && !self.game.is_over() {
+            let mut host = [None; NUM_PLAYERS];
+            if n == 0 {
+                for p in 0..NUM_PLAYERS {
+                    if self.cfg.seats[p] == Seat::Host {
+                        host[p] = Some(actions[p]);
+                    }
+                }
+            }
+            self.decide(host);
+            self.game.run_tick();
+            n += 1;
+        }
+        n
+    }
+
+    /// Play bots against each other to the end; returns the ticks played.
+    pub fn play_out(&mut self) -> i32 {
+        let start = self.game.tick;
+        while !self.game.is_over() {
+            self.tick();
+        }
+        self.game.tick - start
+    }
+}

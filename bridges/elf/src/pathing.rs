@@ -1,0 +1,263 @@
+//! Movement with path planning (games.md §3.3 "Move"; `engine/cmd.cc:micro_move`,
+//! `engine/player.cc:PathPlanning`).
+//!
+//! A unit heads straight for its target when the straight line is free; otherwise an A* search
+//! on the 4-connected grid (units count as obstacles only within distance 2 of the mover)
+//! picks the furthest cell of the path that is in straight sight. Each player caches the
+//! answer per (start cell, target cell) for 10 ticks. A blocked step tries the two
+//! perpendicular directions before giving up, which counts as a failed move.
+//!
+//! Deviation: ELF also learns a per-player heuristic table from earlier searches; we use the
+//! straight-line heuristic only, which can change which of two equally short paths is taken.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use crate::geom::{Coord, PointF};
+use crate::map::GameMap;
+use crate::units::UnitId;
+
+/// `kDistEps`.
+pub const DIST_EPS: f32 = 1e-3;
+const CACHE_SLOTS: usize = 1024;
+const CACHE_FRESH_TICKS: i32 = 10;
+/// After this many expansions the most promising cell so far counts as the goal.
+const MAX_PLANNING_ITERATIONS: i32 = 1000;
+
+/// A per-player path cache: (start cell, target cell) -> (tick, first waypoint).
+#[derive(Debug, Clone)]
+pub struct PathCache {
+    slots: Vec<(u32, i32, i32)>,
+}
+
+impl Default for PathCache {
+    fn default() -> Self {
+        PathCache {
+            slots: vec![(u32::MAX, 0, -1); CACHE_SLOTS],
+        }
+    }
+}
+
+impl PathCache {
+    pub fn clear(&mut self) {
+        self.slots.fill((u32::MAX, 0, -1));
+    }
+
+    fn slot(key: u32) -> usize {
+        (key.wrapping_mul(0x9E37_79B1) >> 22) as usize % CACHE_SLOTS
+    }
+
+    fn get(&self, key: u32, tick: i32) -> Option<i32> {
+        let (k, t, loc) = self.slots[Self::slot(key)];
+        (k == key && tick - t < CACHE_FRESH_TICKS).then_some(loc)
+    }
+
+    fn put(&mut self, key: u32, tick: i32, loc: i32) {
+        self.slots[Self::slot(key)] = (key, tick, loc);
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Item {
+    g: f32,
+    cost: f32,
+    loc: i32,
+    from: i32,
+}
+
+impl PartialEq for Item {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for Item {}
+impl PartialOrd for Item {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Item {
+    /// The heap pops the greatest: lowest cost, then lowest g, then highest loc, then from.
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.cost
+            .total_cmp(&self.cost)
+            .then(o.g.total_cmp(&self.g))
+            .then(self.loc.cmp(&o.loc))
+            .then(self.from.cmp(&o.from))
+    }
+}
+
+/// Reusable A* buffers.
+#[derive(Debug, Clone, Default)]
+pub struct PathScratch {
+    from: Vec<i32>,
+    gs: Vec<f32>,
+    touched: Vec<usize>,
+    heap: BinaryHeap<Item>,
+    traj: Vec<i32>,
+}
+
+const UNSEEN: i32 = -2;
+
+fn line_dist(a: Coord, b: Coord) -> f32 {
+    let dx = (a.x - b.x) as f32;
+    let dy = (a.y - b.y) as f32;
+    (dx * dx + dy * dy).sqrt()
+}
+
+/// Sample the segment every 0.1 cell and check each new cell on the way (`line_passable`).
+pub fn line_passable(m: &GameMap, id: UnitId, s: PointF, t: PointF) -> bool {
+    let dist = s.l2_sqr(t).sqrt();
+    let n = (dist * 10.0 + 0.5) as i32;
+    if n <= 1 {
+        return true;
+    }
+    let v = PointF::new((t.x - s.x) / dist, (t.y - s.y) / dist);
+    let ls = s.to_coord();
+    let lt = t.to_coord();
+    let step = dist / n as f32;
+    let mut last = Coord::new(i32::MIN, i32::MIN);
+    for i in 1..n {
+        let x = PointF::new(s.x + v.x * step * i as f32, s.y + v.y * step * i as f32);
+        let cx = x.to_coord();
+        if cx == last {
+            continue;
+        }
+        last = cx;
+        if cx != ls && cx != lt && !m.can_pass(x, Some(id)) {
+            return false;
+        }
+    }
+    true
+}
+
+/// Plan from `s` to `t`; returns `(success, first waypoint)`.
+pub fn plan(
+    m: &GameMap,
+    cache: &mut PathCache,
+    sc: &mut PathScratch,
+    tick: i32,
+    id: UnitId,
+    s: PointF,
+    t: PointF,
+) -> (bool, Option<Coord>) {
+    let cs = s.to_coord();
+    let ct = t.to_coord();
+    if !m.is_in(cs) || !m.is_in(ct) {
+        return (false, None);
+    }
+    let ls = m.loc(cs) as i32;
+    let lt = m.loc(ct) as i32;
+    let key = (ls as u32) * (m.cells() as u32) + lt as u32;
+    if let Some(loc) = cache.get(key, tick) {
+        return (true, (loc >= 0).then(|| m.coord(loc as usize)));
+    }
+    if line_passable(m, id, s, t) {
+        cache.put(key, tick, -1);
+        return (true, None);
+    }
+    if sc.from.len() != m.cells() {
+        sc.from = vec![UNSEEN; m.cells()];
+        sc.gs = vec![0.0; m.cells()];
+    }
+    for &l in &sc.touched {
+        sc.from[l] = UNSEEN;
+    }
+    sc.touched.clear();
+    sc.heap.clear();
+
+    const DX: [i32; 4] = [1, 0, -1, 0];
+    const DY: [i32; 4] = [0, 1, 0, -1];
+    sc.heap.push(Item {
+        g: 0.0,
+        cost: line_dist(cs, ct),
+        loc: ls,
+        from: -1,
+    });
+    sc.from[ls as usize] = -1;
+    sc.gs[ls as usize] = 0.0;
+    sc.touched.push(ls as usize);
+    let mut found = None;
+    let mut iter = 1;
+    while let Some(v) = sc.heap.pop() {
+        if v.loc == lt || iter == MAX_PLANNING_ITERATIONS {
+            found = Some(v.loc);
+            break;
+        }
+        let c = m.coord(v.loc as usize);
+        for i in 0..4 {
+            let next = Coord::new(c.x + DX[i], c.y + DY[i]);
+            if !m.is_in(next) {
+                continue;
+            }
+            let ln = m.loc(next);
+            if sc.from[ln] != UNSEEN {
+                continue;
+            }
+            if ln as i32 != lt {
+                let dx = s.x - next.x as f32;
+                let dy = s.y - next.y as f32;
+                let near = dx * dx + dy * dy < 4.0;
+                if !m.can_pass_cell(next, Some(id), near) {
+                    continue;
+                }
+            }
+            let g = v.g + 1.0;
+            sc.heap.push(Item {
+                g,
+                cost: g + line_dist(next, ct),
+                loc: ln as i32,
+                from: v.loc,
+            });
+            sc.from[ln] = v.loc;
+            sc.gs[ln] = g;
+            sc.touched.push(ln);
+        }
+        iter += 1;
+    }
+    let Some(mut l) = found else {
+        return (false, None);
+    };
+    sc.traj.clear();
+    while l >= 0 {
+        sc.traj.push(l);
+        l = sc.from[l as usize];
+    }
+    for i in 0..sc.traj.len() {
+        let w = m.coord(sc.traj[i] as usize);
+        if line_passable(m, id, s, PointF::from_coord(w)) {
+            cache.put(key, tick, sc.traj[i]);
+            return (true, Some(w));
+        }
+    }
+    cache.put(key, tick, -1);
+    (false, None)
+}
+
+/// Outcome of one movement step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Step {
+    To(PointF),
+    Arrived,
+    Blocked,
+    Invalid,
+}
+
+/// One step of length `speed` toward `target`, trying straight, then CCW, then CW.
+pub fn move_toward(m: &GameMap, speed: f32, id: UnitId, curr: PointF, target: PointF) -> Step {
+    let diff = target - curr;
+    if !diff.x.is_finite() || !diff.y.is_finite() {
+        return Step::Invalid;
+    }
+    if diff.x.abs() < DIST_EPS && diff.y.abs() < DIST_EPS {
+        return Step::Arrived;
+    }
+    let diff = diff.trunc(speed);
+    for d in [diff, diff.ccw90(), diff.cw90()] {
+        let next = curr + d;
+        if m.can_pass(next, Some(id)) {
+            return Step::To(next);
+        }
+    }
+    Step::Blocked
+}
