@@ -88,9 +88,21 @@ pub struct GameArgs {
     #[arg(long = "option", value_name = "KEY=VALUE", value_parser = parse_option)]
     pub options: Vec<(String, serde_json::Value)>,
 
-    /// A Lua scenario file.
+    /// A Lua scenario: a file, or NAME for scenarios/<bridge>/NAME.lua.
     #[arg(long, value_name = "S")]
     pub scenario: Option<PathBuf>,
+
+    /// Lua instructions one scenario hook call may run (0: no limit).
+    #[arg(long, default_value_t = 1_000_000, value_name = "N")]
+    pub scenario_instructions: u64,
+
+    /// Memory one scenario state may allocate, in MiB (0: no limit).
+    #[arg(long, default_value_t = 64, value_name = "MIB")]
+    pub scenario_memory: usize,
+
+    /// A failing scenario hook is switched off and the run goes on (default: the run stops).
+    #[arg(long)]
+    pub scenario_disable_failing_hooks: bool,
 
     /// Write one line per game cycle (the bridge's trace format) to FILE.
     #[arg(long, value_name = "FILE")]
@@ -121,6 +133,14 @@ pub struct LadderArgs {
 }
 
 impl GameArgs {
+    pub fn scenario_limits(&self) -> crate::scenario::ScenarioLimits {
+        crate::scenario::ScenarioLimits::new(
+            self.scenario_instructions,
+            self.scenario_memory,
+            self.scenario_disable_failing_hooks,
+        )
+    }
+
     /// The bridge's `options` object.
     pub fn options_json(&self) -> serde_json::Value {
         let mut m = serde_json::Map::new();
@@ -222,6 +242,10 @@ pub struct CheckArgs {
 
     #[arg(long = "option", value_name = "KEY=VALUE", value_parser = parse_option)]
     pub options: Vec<(String, serde_json::Value)>,
+
+    /// Validate a Lua scenario against the bridge it names (or --plugin), without a full game.
+    #[arg(long, value_name = "S")]
+    pub scenario: Option<PathBuf>,
 
     /// Most environment steps per checked trajectory.
     #[arg(long, default_value_t = 10000, value_name = "N")]

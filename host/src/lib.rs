@@ -11,4 +11,5 @@ pub mod lineup;
 pub mod plugin;
 pub mod report;
 pub mod runner;
+pub mod scenario;
 pub mod vec_env;

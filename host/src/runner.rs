@@ -12,8 +12,11 @@ use bot_host_sdk::event_kind;
 use bot_host_sdk::rng::mix_seed;
 use indicatif::ProgressBar;
 
+use bot_host_scenario::{BridgeSetup, Scenario};
+
 use crate::lineup::Lineup;
-use crate::plugin::{Plugin, Pool, PoolError};
+use crate::plugin::{Plugin, Pool};
+use crate::scenario::{ScenarioLimits, after_step, configure, drain_log};
 
 /// The seed of episode `index` of a run seeded with `seed`.
 pub fn episode_seed(seed: u64, index: usize) -> u64 {
@@ -54,6 +57,16 @@ pub struct PlaySetup {
     /// Environments per worker thread.
     pub envs_per_thread: usize,
     pub threads: usize,
+    /// A Lua scenario each worker loads into its own state (the setup `on_init` was given).
+    pub scenario: Option<ScenarioSetup>,
+}
+
+/// What a worker needs to load its own copy of a scenario.
+#[derive(Debug, Clone)]
+pub struct ScenarioSetup {
+    pub path: std::path::PathBuf,
+    pub limits: ScenarioLimits,
+    pub setup: BridgeSetup,
 }
 
 impl PlaySetup {
@@ -66,7 +79,7 @@ impl PlaySetup {
 }
 
 /// Play `setup.episodes` episodes; results sorted by episode index.
-pub fn play(setup: &PlaySetup, progress: &ProgressBar) -> Result<Vec<EpisodeResult>, PoolError> {
+pub fn play(setup: &PlaySetup, progress: &ProgressBar) -> anyhow::Result<Vec<EpisodeResult>> {
     let next = AtomicUsize::new(0);
     let threads = setup.threads.max(1);
     let results = std::thread::scope(|scope| {
@@ -123,7 +136,7 @@ fn worker(
     setup: &PlaySetup,
     next: &AtomicUsize,
     progress: &ProgressBar,
-) -> Result<Vec<EpisodeResult>, PoolError> {
+) -> anyhow::Result<Vec<EpisodeResult>> {
     let claim = || {
         let i = next.fetch_add(1, Ordering::SeqCst);
         (i < setup.episodes).then_some(i)
@@ -133,6 +146,7 @@ fn worker(
         return Ok(Vec::new());
     };
     let mut pool = Pool::create(&setup.plugin, &setup.config(), envs)?;
+    let mut scenario = load_scenario(setup, &pool)?;
     let slots = pool.spec().host_slots();
     let agent_row = setup.lineup.agent_host_row();
     let mut agents = setup.lineup.make_agents();
@@ -164,6 +178,12 @@ fn worker(
                 for (slot, agent) in agents.iter_mut().enumerate() {
                     agent.reset(env as usize * slots + slot, mix_seed(seed ^ slot as u64));
                 }
+                if let Some(s) = scenario.as_mut() {
+                    s.on_reset(env as usize, seed)?;
+                }
+            }
+            if let Some(s) = scenario.as_mut() {
+                hot_reload(s);
             }
             reset_ids.clear();
             reset_seeds.clear();
@@ -185,11 +205,15 @@ fn worker(
         pool.step(&ids, &actions)?;
         for &e in &ids {
             let env = e as usize;
-            let b = &pool.buffers;
             let Some(r) = running[env].as_mut() else {
                 continue;
             };
             r.steps += 1;
+            if let Some(s) = scenario.as_mut() {
+                after_step(s, &mut pool, env, r.steps)?;
+                drain_log(s);
+            }
+            let b = &pool.buffers;
             if let Some(row) = agent_row {
                 r.ret += f64::from(b.reward[env * slots + row]);
                 r.cost += f64::from(b.cost[env * slots + row]);
@@ -216,6 +240,26 @@ fn worker(
         }
     }
     Ok(results)
+}
+
+/// A worker's own scenario state, configured as the main thread's was and bound to the pool.
+fn load_scenario(setup: &PlaySetup, pool: &Pool) -> anyhow::Result<Option<Scenario>> {
+    let Some(sc) = &setup.scenario else {
+        return Ok(None);
+    };
+    let mut bridge_setup = sc.setup.clone();
+    let mut s = configure(&sc.path, sc.limits, setup.plugin.name(), &mut bridge_setup)?;
+    s.bind(pool.spec(), pool.num_envs())?;
+    Ok(Some(s))
+}
+
+/// Swap in a changed scenario file if it loads; keep the running one otherwise.
+fn hot_reload(s: &mut Scenario) {
+    match s.reload_if_changed() {
+        Ok(true) => eprintln!("scenario reloaded: {}", s.path().display()),
+        Ok(false) => {}
+        Err(e) => eprintln!("scenario reload refused, the previous version keeps running: {e}"),
+    }
 }
 
 fn finish(r: Running, setup: &PlaySetup, host_agent: bool) -> EpisodeResult {

@@ -27,7 +27,12 @@ fn choose(mask: &[u8], nvec: &[u32], rows: usize, rng: &mut Rng, actions: &mut [
     let m = mask.len() / rows;
     let a = actions.len() / rows;
     for r in 0..rows {
-        sample_legal(nvec, &mask[r * m..(r + 1) * m], rng, &mut actions[r * a..(r + 1) * a]);
+        sample_legal(
+            nvec,
+            &mask[r * m..(r + 1) * m],
+            rng,
+            &mut actions[r * a..(r + 1) * a],
+        );
     }
 }
 
@@ -47,7 +52,10 @@ fn main() {
         .unwrap_or_else(|e| panic!("{e}\nbuild it first: cargo build --release -p linewars"));
     let config: serde_json::Value = serde_json::from_str(CONFIG).unwrap();
     println!("abi_ratio: {rounds} rounds x {steps} env-step calls, single thread, linewars 30x11");
-    println!("{:>6} {:>14} {:>14} {:>10}", "batch", "direct st/s", "plugin st/s", "plugin/direct");
+    println!(
+        "{:>6} {:>14} {:>14} {:>10}",
+        "batch", "direct st/s", "plugin st/s", "plugin/direct"
+    );
     for batch in [1usize, 64] {
         let ids: Vec<u32> = (0..batch as u32).collect();
         let seeds: Vec<u64> = ids.iter().map(|&i| mix_seed(u64::from(i))).collect();
@@ -68,7 +76,13 @@ fn main() {
             let d = t.elapsed().as_secs_f64();
             let t = Instant::now();
             for _ in 0..steps {
-                choose(&pool.buffers.mask, &nvec, batch * 2, &mut rng_p, &mut actions);
+                choose(
+                    &pool.buffers.mask,
+                    &nvec,
+                    batch * 2,
+                    &mut rng_p,
+                    &mut actions,
+                );
                 pool.step(&ids, &actions).unwrap();
             }
             let p = t.elapsed().as_secs_f64();

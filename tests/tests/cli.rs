@@ -218,22 +218,48 @@ fn bad_bridge_options_name_the_option() {
 fn the_expert_beats_the_originals_random_player_as_often_as_the_original() {
     let wins = |seat: &str| {
         let o = run(&[
-            "play", "--plugin", "linewars", "--agent", "expert", "--opponent", "uniform", "--seat",
-            seat, "--option", "compat_2017=true", "--episodes", "100", "--json",
+            "play",
+            "--plugin",
+            "linewars",
+            "--agent",
+            "expert",
+            "--opponent",
+            "uniform",
+            "--seat",
+            seat,
+            "--option",
+            "compat_2017=true",
+            "--episodes",
+            "100",
+            "--json",
         ]);
         assert!(o.status.success(), "{}", stderr(&o));
         summary(&o)["wins"].as_u64().unwrap()
     };
     let (p1, p2) = (wins("0"), wins("1"));
-    assert!((70..=90).contains(&p1), "as player 1: {p1}/100 (original 80)");
-    assert!((55..=75).contains(&p2), "as player 2: {p2}/100 (original 65)");
+    assert!(
+        (70..=90).contains(&p1),
+        "as player 1: {p1}/100 (original 80)"
+    );
+    assert!(
+        (55..=75).contains(&p2),
+        "as player 2: {p2}/100 (original 65)"
+    );
 }
 
 #[test]
 fn bot_against_bot_games_need_no_host_slot() {
     let o = run(&[
-        "play", "--plugin", "elf", "--agent", "hitandrun", "--opponent", "simple", "--episodes",
-        "2", "--json",
+        "play",
+        "--plugin",
+        "elf",
+        "--agent",
+        "hitandrun",
+        "--opponent",
+        "simple",
+        "--episodes",
+        "2",
+        "--json",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(summary(&o)["episodes"], 2);

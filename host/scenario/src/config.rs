@@ -57,14 +57,19 @@ impl BridgeSetup {
                 )),
             }
         };
-        let agent_seat = match t.raw_get::<Value>("agent_seat").map_err(|e| e.to_string())? {
+        let agent_seat = match t
+            .raw_get::<Value>("agent_seat")
+            .map_err(|e| e.to_string())?
+        {
             Value::Nil => None,
             Value::Integer(i) if i >= 0 => Some(i as usize),
             Value::Number(n) if n >= 0.0 && n.fract() == 0.0 && n < 1e9 => Some(n as usize),
             other => {
                 return Err(format!(
                     "cfg.agent_seat must be a 0-based player slot (integer >= 0) or nil, got {}",
-                    other.to_string().unwrap_or_else(|_| other.type_name().to_owned())
+                    other
+                        .to_string()
+                        .unwrap_or_else(|_| other.type_name().to_owned())
                 ));
             }
         };
@@ -136,7 +141,9 @@ pub(crate) fn lua_to_json(v: &Value, path: &str, depth: usize) -> Result<Json, S
         Value::Nil => Json::Null,
         Value::Boolean(b) => Json::Bool(*b),
         Value::Integer(i) => Json::Number((*i).into()),
-        Value::Number(n) if n.fract() == 0.0 && n.abs() < 9.0e15 => Json::Number((*n as i64).into()),
+        Value::Number(n) if n.fract() == 0.0 && n.abs() < 9.0e15 => {
+            Json::Number((*n as i64).into())
+        }
         Value::Number(n) => Json::Number(
             Number::from_f64(*n).ok_or_else(|| format!("{path}: {n} is not a finite number"))?,
         ),
@@ -168,7 +175,9 @@ pub(crate) fn lua_to_json(v: &Value, path: &str, depth: usize) -> Result<Json, S
                 }
                 Json::Array(list)
             } else if n > 0 {
-                return Err(format!("{path}: a table is either a list or a name = value map"));
+                return Err(format!(
+                    "{path}: a table is either a list or a name = value map"
+                ));
             } else {
                 Json::Object(object)
             }

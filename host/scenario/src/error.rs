@@ -1,6 +1,5 @@
 //! `ScenarioError`: every failure of a scenario, naming the file, the line and the hook.
 
-use std::fmt;
 use std::path::{Path, PathBuf};
 
 /// What went wrong, for callers that react differently (tests, `check`, hot reload).
@@ -23,7 +22,14 @@ pub enum ErrorKind {
 }
 
 /// A scenario error; displays as `file:line: in hook <name>: message`.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "{}{}: in hook {}: {}",
+    .file.display(),
+    .line.map(|l| format!(":{l}")).unwrap_or_default(),
+    .hook,
+    .message
+)]
 pub struct ScenarioError {
     /// The file the error is in (the scenario or one of its modules).
     pub file: PathBuf,
@@ -34,18 +40,6 @@ pub struct ScenarioError {
     pub kind: ErrorKind,
     pub message: String,
 }
-
-impl fmt::Display for ScenarioError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.file.display())?;
-        if let Some(line) = self.line {
-            write!(f, ":{line}")?;
-        }
-        write!(f, ": in hook {}: {}", self.hook, self.message)
-    }
-}
-
-impl std::error::Error for ScenarioError {}
 
 /// Where an error happened, to turn an `mlua::Error` into a [`ScenarioError`].
 #[derive(Debug, Clone, Copy)]

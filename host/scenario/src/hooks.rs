@@ -79,6 +79,12 @@ impl Hooks {
 
     /// Pick up `on_event` registrations made since the last call.
     pub(crate) fn absorb(&mut self, shared: &Shared) {
+        if !shared
+            .has_pending
+            .swap(false, std::sync::atomic::Ordering::Relaxed)
+        {
+            return;
+        }
         let mut pending = lock(&shared.pending);
         for (kind, func) in pending.drain(..) {
             self.handlers.push(Handler {
@@ -133,10 +139,21 @@ pub(crate) fn invoke<R: FromLuaMulti>(
     name: &str,
     args: impl IntoLuaMulti,
 ) -> Result<R, ScenarioError> {
+    invoke_via(shared, memory_limit, &hook.func, hook, name, args)
+}
+
+/// Like [`invoke`], calling `func` (a trampoline that runs `hook`) instead of the hook itself.
+pub(crate) fn invoke_via<R: FromLuaMulti>(
+    shared: &Shared,
+    memory_limit: usize,
+    func: &Function,
+    hook: &Hook,
+    name: &str,
+    args: impl IntoLuaMulti,
+) -> Result<R, ScenarioError> {
     shared.budget.start_call();
-    hook.func.call::<R>(args).map_err(|e| {
-        origin(shared, memory_limit, name, hook.line).lua(&e)
-    })
+    func.call::<R>(args)
+        .map_err(|e| origin(shared, memory_limit, name, hook.line).lua(&e))
 }
 
 pub(crate) fn origin<'a>(

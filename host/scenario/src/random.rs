@@ -17,8 +17,6 @@ const SALT: u64 = 0x5C3E_4A51_0B07_1D2F;
 pub(crate) struct Rngs {
     state: Rng,
     envs: Vec<Rng>,
-    /// The env whose hook is running; `None` outside env hooks.
-    current: Option<usize>,
 }
 
 impl Rngs {
@@ -26,7 +24,6 @@ impl Rngs {
         Rngs {
             state: Rng::seed(mix_seed(SALT)),
             envs: Vec::new(),
-            current: None,
         }
     }
 
@@ -43,14 +40,11 @@ impl Rngs {
         }
     }
 
-    pub(crate) fn set_current(&mut self, env: Option<usize>) {
-        self.current = env;
-    }
-
-    fn current(&mut self) -> &mut Rng {
-        match self.current {
-            Some(e) if e < self.envs.len() => &mut self.envs[e],
-            _ => &mut self.state,
+    /// The generator of `env` (see [`Shared::current_env`]); the state's own one otherwise.
+    fn of(&mut self, env: usize) -> &mut Rng {
+        match self.envs.get_mut(env) {
+            Some(rng) => rng,
+            None => &mut self.state,
         }
     }
 
@@ -88,7 +82,7 @@ pub(crate) fn install(lua: &Lua, math: &Table, shared: &Arc<Shared>) -> mlua::Re
     let s = shared.clone();
     let random = lua.create_function(move |_, (m, n): (Option<Integer>, Option<Integer>)| {
         let mut rngs = lock(&s.rngs);
-        let rng = rngs.current();
+        let rng = rngs.of(s.current_env());
         Ok(match (m, n) {
             (None, _) => Value::Number(rng.unit()),
             (Some(0), None) => Value::Integer(rng.next_u64() as i64),
@@ -105,13 +99,12 @@ pub(crate) fn install(lua: &Lua, math: &Table, shared: &Arc<Shared>) -> mlua::Re
             Value::Number(n) => n.to_bits(),
             _ => {
                 return Err(mlua::Error::RuntimeError(
-                    "math.randomseed needs a number: scenarios are deterministic (no clock)"
-                        .into(),
+                    "math.randomseed needs a number: scenarios are deterministic (no clock)".into(),
                 ));
             }
         };
         let mut rngs = lock(&s.rngs);
-        *rngs.current() = Rng::seed(mix_seed(bits ^ SALT));
+        *rngs.of(s.current_env()) = Rng::seed(mix_seed(bits ^ SALT));
         Ok(())
     })?;
     math.raw_set("random", random)?;

@@ -59,9 +59,10 @@ impl Copier<'_> {
                 for pair in t.pairs::<Value, Value>() {
                     let (k, x) = pair?;
                     let here = format!("{path}.{}", k.to_string().unwrap_or_default());
-                    let (Some(k), Some(x)) =
-                        (self.value(&k, &here, depth + 1)?, self.value(&x, &here, depth + 1)?)
-                    else {
+                    let (Some(k), Some(x)) = (
+                        self.value(&k, &here, depth + 1)?,
+                        self.value(&x, &here, depth + 1)?,
+                    ) else {
                         continue;
                     };
                     copy.raw_set(k, x)?;
@@ -146,8 +147,9 @@ impl Scenario {
         })?;
         let mut log = lock(&new.sandbox.shared.log);
         for s in &copier.skipped {
-            log.lines
-                .push(format!("reload: {s} is not plain data and was not carried over"));
+            log.lines.push(format!(
+                "reload: {s} is not plain data and was not carried over"
+            ));
         }
         drop(log);
         if let Some(copy @ Value::Table(_)) = copy {

@@ -4,7 +4,7 @@
 //! into a log the caller drains; the instruction hook and the memory limit.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use bot_host_sdk::event_kind;
@@ -63,9 +63,24 @@ pub(crate) struct Shared {
     pub log: Mutex<Log>,
     /// `on_event` registrations not yet picked up by the hook table.
     pub pending: Mutex<Vec<(u32, Function)>>,
+    pub has_pending: AtomicBool,
+    /// The env whose hook runs (its `math.random` generator), `usize::MAX` for none.
+    current_env: AtomicUsize,
     pub info: Mutex<Option<ScenarioInfo>>,
     /// `scenario.info` is accepted only while the file's top level runs.
     pub loading: AtomicBool,
+}
+
+impl Shared {
+    /// Hooks of `env` run from now on (`None`: the state's own hooks).
+    pub(crate) fn set_env(&self, env: Option<usize>) {
+        self.current_env
+            .store(env.unwrap_or(usize::MAX), Ordering::Relaxed);
+    }
+
+    pub(crate) fn current_env(&self) -> usize {
+        self.current_env.load(Ordering::Relaxed)
+    }
 }
 
 /// Lock, ignoring poisoning (a panic in a callback is re-raised at the call site anyway).
@@ -105,6 +120,8 @@ impl Sandbox {
             live: Mutex::new(Live::default()),
             log: Mutex::new(Log::default()),
             pending: Mutex::new(Vec::new()),
+            has_pending: AtomicBool::new(false),
+            current_env: AtomicUsize::new(usize::MAX),
             info: Mutex::new(None),
             loading: AtomicBool::new(false),
         });
@@ -117,7 +134,14 @@ impl Sandbox {
             .set_mode(ChunkMode::Text);
         let (env, deep_freeze, view): (Table, Function, Function) = prelude.call(host)?;
         // The real globals are unreachable from here on; drop what no one needs.
-        for lib in ["load", "loadfile", "dofile", "collectgarbage", "require", "print"] {
+        for lib in [
+            "load",
+            "loadfile",
+            "dofile",
+            "collectgarbage",
+            "require",
+            "print",
+        ] {
             globals.raw_set(lib, Value::Nil)?;
         }
         Budget::install(&lua, shared.budget.clone())?;
@@ -172,7 +196,7 @@ fn host_functions(lua: &Lua, shared: &Arc<Shared>) -> mlua::Result<Table> {
                     cut -= 1;
                 }
                 text.truncate(cut);
-                text.push_str("…");
+                text.push('…');
             }
             log.lines.push(text);
             Ok(())
@@ -235,6 +259,7 @@ fn host_functions(lua: &Lua, shared: &Arc<Shared>) -> mlua::Result<Table> {
                 )));
             };
             lock(&s.pending).push((kind, f));
+            s.has_pending.store(true, Ordering::Relaxed);
             Ok(())
         })?,
     )?;
@@ -243,7 +268,9 @@ fn host_functions(lua: &Lua, shared: &Arc<Shared>) -> mlua::Result<Table> {
         "info",
         lua.create_function(move |_, t: Value| {
             if !s.loading.load(Ordering::Relaxed) {
-                return Err(rt("scenario.info{...} may only be called while the file loads"));
+                return Err(rt(
+                    "scenario.info{...} may only be called while the file loads",
+                ));
             }
             let info = ScenarioInfo::from_lua(&t).map_err(rt)?;
             let mut slot = lock(&s.info);
@@ -289,7 +316,9 @@ pub(crate) fn parse_kind(what: &str, v: &Value) -> mlua::Result<u32> {
         }
         other => Err(rt(format!(
             "{what}: the kind must be a kind.NAME constant, a name or a number, got {}",
-            other.to_string().unwrap_or_else(|_| other.type_name().to_owned())
+            other
+                .to_string()
+                .unwrap_or_else(|_| other.type_name().to_owned())
         ))),
     }
 }

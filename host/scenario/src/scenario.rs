@@ -80,7 +80,9 @@ impl Scenario {
             Views::new(&sandbox.lua, &sandbox.shared, &sandbox.view).map_err(setup_error)?;
         let shared = sandbox.shared.clone();
         let at = |line| origin(&shared, limits.memory_bytes, "load", line);
-        let chunk = sandbox.compile(&name, &source).map_err(|e| at(None).lua(&e))?;
+        let chunk = sandbox
+            .compile(&name, &source)
+            .map_err(|e| at(None).lua(&e))?;
         shared.loading.store(true, Ordering::Relaxed);
         shared.budget.start_call();
         let ran = chunk.call::<()>(());
@@ -92,8 +94,7 @@ impl Scenario {
                 "the file never calls scenario.info{name = ..., bridge = ..., api = 1}",
             )
         })?;
-        let mut hooks =
-            Hooks::read(&sandbox.env).map_err(|m| at(None).error(ErrorKind::Api, m))?;
+        let mut hooks = Hooks::read(&sandbox.env).map_err(|m| at(None).error(ErrorKind::Api, m))?;
         hooks.absorb(&shared);
         Ok(Scenario {
             path: path.to_owned(),
@@ -171,13 +172,13 @@ impl Scenario {
         let table = cfg
             .to_lua(self.lua())
             .map_err(|e| origin(&shared, mem, "on_init", hook.line).lua(&e))?;
-        lock(&shared.rngs).set_current(None);
+        shared.set_env(None);
         invoke::<()>(&shared, mem, &hook, "on_init", &table)?;
         let new = BridgeSetup::read_lua(&table)
             .map_err(|m| origin(&shared, mem, "on_init", hook.line).error(ErrorKind::Api, m))?;
         *cfg = new;
-        let mut hooks = Hooks::read(&self.sandbox.env)
-            .map_err(|m| self.error("on_init", ErrorKind::Api, m))?;
+        let mut hooks =
+            Hooks::read(&self.sandbox.env).map_err(|m| self.error("on_init", ErrorKind::Api, m))?;
         hooks.handlers = std::mem::take(&mut self.hooks.handlers);
         hooks.absorb(&shared);
         self.hooks = hooks;
@@ -201,10 +202,9 @@ impl Scenario {
         let shared = self.sandbox.shared.clone();
         lock(&shared.live).bind(spec, self.info.planes);
         lock(&shared.rngs).bind(num_envs);
-        let lua_err = |e: mlua::Error| {
-            origin(&shared, self.limits.memory_bytes, "bind", None).lua(&e)
-        };
-        self.views.bind(spec).map_err(lua_err)?;
+        let lua_err =
+            |e: mlua::Error| origin(&shared, self.limits.memory_bytes, "bind", None).lua(&e);
+        self.views.bind(self.lua(), spec).map_err(lua_err)?;
         let table = spec_table(self.lua(), spec, num_envs).map_err(lua_err)?;
         let frozen: Table = self
             .sandbox
@@ -231,7 +231,10 @@ impl Scenario {
             Some(b) if env >= b.num_envs => Err(self.error(
                 hook,
                 ErrorKind::Binding,
-                format!("env {env} is out of range: the pool has {} envs", b.num_envs),
+                format!(
+                    "env {env} is out of range: the pool has {} envs",
+                    b.num_envs
+                ),
             )),
             Some(b) => Ok(b),
         }
@@ -241,14 +244,11 @@ impl Scenario {
     pub fn on_reset(&mut self, env: usize, seed: u64) -> Result<(), ScenarioError> {
         self.check_env("on_reset", env)?;
         let shared = self.sandbox.shared.clone();
-        {
-            let mut rngs = lock(&shared.rngs);
-            rngs.reseed_env(env, seed);
-            rngs.set_current(Some(env));
-        }
+        lock(&shared.rngs).reseed_env(env, seed);
         let Some(hook) = &self.hooks.on_reset else {
             return Ok(());
         };
+        shared.set_env(Some(env));
         let r = invoke::<()>(
             &shared,
             self.limits.memory_bytes,
@@ -256,7 +256,7 @@ impl Scenario {
             "on_reset",
             (seed as i64, env),
         );
-        lock(&shared.rngs).set_current(None);
+        shared.set_env(None);
         self.hooks.absorb(&shared);
         match r {
             Ok(()) => Ok(()),

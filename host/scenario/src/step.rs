@@ -1,12 +1,12 @@
 //! One environment step through the scenario: `on_event` handlers, `on_tick`, then `reward`,
 //! `cost` and `terminate`, each applied only when it returns normally.
 
+use bot_host_sdk::Dtype;
 use mlua::Value;
 
 use crate::error::ErrorKind;
-use crate::hooks::{invoke, origin};
+use crate::hooks::{invoke, invoke_via, origin};
 use crate::sandbox::lock;
-use crate::view::event_proxy;
 use crate::{PlanesRef, Scenario, ScenarioError, StepOutcome, StepView};
 
 /// Add what `reward`/`cost` returned to the env's per-slot row: a number goes to slot 1, a
@@ -16,7 +16,9 @@ fn apply(v: &Value, row: &mut [f32], hook: &str) -> Result<(), String> {
         if x.is_finite() {
             Ok(x)
         } else {
-            Err(format!("`{hook}` returned {x}, which is not a finite number"))
+            Err(format!(
+                "`{hook}` returned {x}, which is not a finite number"
+            ))
         }
     };
     let number = |x: &Value| match x {
@@ -32,7 +34,9 @@ fn apply(v: &Value, row: &mut [f32], hook: &str) -> Result<(), String> {
         Value::Integer(_) | Value::Number(_) => {
             let x = number(v)?;
             let Some(first) = row.first_mut() else {
-                return Err(format!("`{hook}` returned a number, but the env has no host slot"));
+                return Err(format!(
+                    "`{hook}` returned a number, but the env has no host slot"
+                ));
             };
             *first += x as f32;
             Ok(())
@@ -40,9 +44,7 @@ fn apply(v: &Value, row: &mut [f32], hook: &str) -> Result<(), String> {
         Value::Table(t) => {
             let slots = row.len();
             let slot = |k: &Value| match k {
-                Value::Integer(i) if *i >= 1 && (*i as u64) <= slots as u64 => {
-                    Ok(*i as usize - 1)
-                }
+                Value::Integer(i) if *i >= 1 && (*i as u64) <= slots as u64 => Ok(*i as usize - 1),
                 other => Err(format!(
                     "`{hook}` returned a table with key {}; keys are host slots 1..{}",
                     other
@@ -95,25 +97,26 @@ impl Scenario {
         }
         let b = self.check_env("after_step", env)?;
         let plane_len = b.slots * b.spec.planes.len();
-        let planes_len = match view.planes {
-            PlanesRef::U8(p) => p.len(),
-            PlanesRef::F32(p) => p.len(),
+        let (planes_len, dtype) = match view.planes {
+            PlanesRef::U8(p) => (p.len(), Dtype::U8),
+            PlanesRef::F32(p) => (p.len(), Dtype::F32),
         };
         let sizes_ok = view.vector.len() == b.slots * b.features
             && out.reward.len() == b.slots
             && out.cost.len() == b.slots
-            && (!self.info.planes || planes_len == plane_len);
+            && (!self.info.planes || (planes_len == plane_len && dtype == b.spec.planes.dtype));
         if !sizes_ok {
             let msg = format!(
                 "the step rows do not fit the bound spec: vector {} (want {}), reward {} and \
-                 cost {} (want {}), planes {} (want {})",
+                 cost {} (want {}), planes {} {dtype:?} (want {} {:?})",
                 view.vector.len(),
                 b.slots * b.features,
                 out.reward.len(),
                 out.cost.len(),
                 b.slots,
                 planes_len,
-                plane_len
+                plane_len,
+                b.spec.planes.dtype
             );
             return Err(self.error("after_step", ErrorKind::Binding, msg));
         }
@@ -123,14 +126,18 @@ impl Scenario {
             live.load(env, view.step, &view);
             live.load_outcome(out.reward, out.cost);
         }
-        lock(&shared.rngs).set_current(Some(env));
+        shared.set_env(Some(env));
         let r = self.run_hooks(&view, out);
-        lock(&shared.rngs).set_current(None);
+        shared.set_env(None);
         self.hooks.absorb(&shared);
         r
     }
 
-    fn run_hooks(&mut self, view: &StepView<'_>, out: StepOutcome<'_>) -> Result<(), ScenarioError> {
+    fn run_hooks(
+        &mut self,
+        view: &StepView<'_>,
+        out: StepOutcome<'_>,
+    ) -> Result<(), ScenarioError> {
         let shared = self.sandbox.shared.clone();
         let mem = self.limits.memory_bytes;
         if !self.hooks.handlers.is_empty() {
@@ -141,21 +148,21 @@ impl Scenario {
                     else {
                         continue;
                     };
-                    let r = event_proxy(self.lua(), &shared, &self.views.cache, i)
-                        .map_err(|e| origin(&shared, mem, &handler.label, hook.line).lua(&e))
-                        .and_then(|e| {
-                            invoke::<()>(&shared, mem, hook, &handler.label, (e, &self.views.obs))
-                        });
+                    let dispatch = &self.views.dispatch;
+                    let args = (&hook.func, i + 1);
+                    let r = invoke_via::<()>(&shared, mem, dispatch, hook, &handler.label, args);
                     if let Err(e) = r {
                         self.fail(e, |hs| hs.handlers[h].hook = None)?;
                     }
                 }
             }
         }
-        let obs = &self.views.obs;
-        let r = self.hooks.on_tick.as_ref().map(|hook| {
-            invoke::<()>(&shared, mem, hook, "on_tick", obs)
-        });
+        let both = (&self.views.obs, &self.views.events);
+        let r = self
+            .hooks
+            .on_tick
+            .as_ref()
+            .map(|hook| invoke::<()>(&shared, mem, hook, "on_tick", both));
         if let Some(Err(e)) = r {
             self.fail(e, |h| h.on_tick = None)?;
         }
@@ -167,7 +174,11 @@ impl Scenario {
         } = out;
         for (name, row) in [("reward", reward), ("cost", cost)] {
             let hooks = &self.hooks;
-            let hook = if name == "reward" { &hooks.reward } else { &hooks.cost };
+            let hook = if name == "reward" {
+                &hooks.reward
+            } else {
+                &hooks.cost
+            };
             let Some(hook) = hook else { continue };
             let args = (&self.views.obs, &self.views.events);
             let r = invoke::<Value>(&shared, mem, hook, name, args).and_then(|v| {
@@ -184,8 +195,9 @@ impl Scenario {
         let Some(hook) = &self.hooks.terminate else {
             return Ok(());
         };
-        let r = invoke::<(Value, Value)>(&shared, mem, hook, "terminate", &self.views.obs)
-            .and_then(|(a, b)| {
+        let both = (&self.views.obs, &self.views.events);
+        let r =
+            invoke::<(Value, Value)>(&shared, mem, hook, "terminate", both).and_then(|(a, b)| {
                 let err = |m| origin(&shared, mem, "terminate", hook.line).error(ErrorKind::Api, m);
                 Ok((
                     flag(&a, "the first value").map_err(err)?,

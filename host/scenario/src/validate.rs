@@ -45,8 +45,8 @@ pub fn validate(
     let mut s = Scenario::load(path, limits)?;
     let mut setup = setup;
     s.configure(&mut setup)?;
-    let spec = spec_for(&s.info, &setup)
-        .map_err(|m| s.error("bind", crate::ErrorKind::Binding, m))?;
+    let spec =
+        spec_for(&s.info, &setup).map_err(|m| s.error("bind", crate::ErrorKind::Binding, m))?;
     s.bind(&spec, 1)?;
     s.on_reset(0, 0)?;
     let slots = spec.host_slots();

@@ -1,12 +1,14 @@
-//! The read-only `obs` and `events` views hooks receive. They are built once per state; each
-//! step the runtime copies the env's vector, events, rewards and costs (and planes, when the
-//! scenario asked for them) into buffers sized at bind, so no Lua table is rebuilt per step.
+//! The read-only `obs` and `events` views hooks receive. They are built once per state
+//! (`views.lua`, over the Rust accessors here); each step the runtime copies the env's vector,
+//! events, rewards and costs (and planes, when the scenario asked for them) into buffers sized
+//! at bind, so no Lua table is rebuilt per step and no string crosses into Rust.
 
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 use bot_host_sdk::{Dtype, EnvSpec, Event};
-use mlua::{AnyUserData, Function, Integer, Lua, Table, UserData, Value};
+use mlua::chunk::ChunkMode;
+use mlua::{Function, Integer, Lua, Table, Value};
 
 use crate::PlanesRef;
 use crate::sandbox::{Shared, kind_name, lock, parse_kind};
@@ -105,14 +107,20 @@ fn index(what: &str, i: Integer, len: usize) -> mlua::Result<usize> {
     if i >= 1 && (i as u64) <= len as u64 {
         Ok(i as usize - 1)
     } else if len == 0 {
-        Err(rt(format!("{what}: index {i} out of range (nothing to index)")))
+        Err(rt(format!(
+            "{what}: index {i} out of range (nothing to index)"
+        )))
     } else {
         Err(rt(format!("{what}: index {i} out of range 1..{len}")))
     }
 }
 
 fn slot(what: &str, s: Option<Integer>, slots: usize) -> mlua::Result<usize> {
-    index(&format!("{what}: slot"), s.unwrap_or(1), slots)
+    let s = s.unwrap_or(1);
+    if s >= 1 && (s as u64) <= slots as u64 {
+        return Ok(s as usize - 1);
+    }
+    index(&format!("{what}: slot"), s, slots)
 }
 
 fn named(what: &str, map: &HashMap<String, usize>, name: &str) -> mlua::Result<usize> {
@@ -141,191 +149,167 @@ fn plane_at(l: &Live, c: usize, y: Integer, x: Integer, s: usize) -> mlua::Resul
     }
 }
 
-/// The views of one state and the handles to refresh them.
+/// The views of one state.
 #[derive(Debug)]
 pub(crate) struct Views {
     pub obs: Table,
-    pub obs_methods: Table,
     pub events: Table,
-    pub cache: Arc<Mutex<Vec<AnyUserData>>>,
-}
-
-/// One event of the current step: `e.kind`, `e.player`, `e.unit`, `e.x`, `e.y`, `e.value`,
-/// `e.name`. Valid during the hook call that received it.
-#[derive(Debug)]
-struct EventRef {
-    shared: Arc<Shared>,
-    index: usize,
-}
-
-impl EventRef {
-    fn get(&self) -> mlua::Result<Event> {
-        lock(&self.shared.live)
-            .events
-            .get(self.index)
-            .copied()
-            .ok_or_else(|| {
-                rt("event view used after its step (copy the fields you want to keep)".into())
-            })
-    }
-}
-
-impl UserData for EventRef {
-    fn add_fields<F: mlua::UserDataFields<Self>>(f: &mut F) {
-        f.add_field_method_get("kind", |_, e| Ok(e.get()?.kind));
-        f.add_field_method_get("player", |_, e| Ok(e.get()?.player));
-        f.add_field_method_get("unit", |_, e| Ok(e.get()?.unit));
-        f.add_field_method_get("x", |_, e| Ok(e.get()?.x));
-        f.add_field_method_get("y", |_, e| Ok(e.get()?.y));
-        f.add_field_method_get("value", |_, e| Ok(e.get()?.value as f64));
-        f.add_field_method_get("name", |_, e| Ok(kind_name(e.get()?.kind)));
-    }
-
-    fn add_methods<M: mlua::UserDataMethods<Self>>(m: &mut M) {
-        m.add_meta_method(mlua::MetaMethod::ToString, |_, e, ()| {
-            let e = e.get()?;
-            Ok(format!(
-                "event{{kind = {}, player = {}, unit = {}, x = {}, y = {}, value = {}}}",
-                kind_name(e.kind),
-                e.player,
-                e.unit,
-                e.x,
-                e.y,
-                e.value
-            ))
-        });
-    }
-}
-
-/// The proxy for event `i` (0-based) of the current step, created once per index.
-pub(crate) fn event_proxy(
-    lua: &Lua,
-    shared: &Arc<Shared>,
-    cache: &Mutex<Vec<AnyUserData>>,
-    i: usize,
-) -> mlua::Result<AnyUserData> {
-    let mut cache = lock(cache);
-    while cache.len() <= i {
-        let index = cache.len();
-        cache.push(lua.create_userdata(EventRef {
-            shared: shared.clone(),
-            index,
-        })?);
-    }
-    Ok(cache[i].clone())
+    bind: Function,
+    /// `dispatch(handler, i)`: run an `on_event` handler on event `i` (1-based).
+    pub dispatch: Function,
 }
 
 fn matching(e: &Event, kind: u32, player: Option<i32>) -> bool {
     e.kind == kind && player.is_none_or(|p| e.player == p)
 }
 
-impl Views {
-    pub(crate) fn new(lua: &Lua, shared: &Arc<Shared>, view: &Function) -> mlua::Result<Views> {
-        let m = lua.create_table()?;
+fn event_at(s: &Shared, i: Integer) -> mlua::Result<Event> {
+    let l = lock(&s.live);
+    let e = usize::try_from(i)
+        .ok()
+        .and_then(|i| l.events.get(i.checked_sub(1)?));
+    e.copied().ok_or_else(|| {
+        rt("event view used after its step (copy the fields you want to keep)".into())
+    })
+}
+
+/// The Rust side of the views: accessors taking integers, for `views.lua`.
+fn accessors(lua: &Lua, shared: &Arc<Shared>) -> mlua::Result<Table> {
+    let r = lua.create_table()?;
+    let s = shared.clone();
+    let f = lua.create_function(move |_, (_, i, sl): (bool, Integer, Option<Integer>)| {
+        let l = lock(&s.live);
+        let i = index("obs:vector", i, l.features)?;
+        let sl = slot("obs:vector", sl, l.slots)?;
+        Ok(l.vector.get(sl * l.features + i).map(|&v| v as f64))
+    })?;
+    r.raw_set("vector", f)?;
+    type PlaneArgs = (bool, Integer, Integer, Integer, Option<Integer>);
+    let s = shared.clone();
+    let f = lua.create_function(move |_, (_, c, y, x, sl): PlaneArgs| {
+        let l = lock(&s.live);
+        let c = index("obs:plane: channel", c, l.channels)?;
+        let sl = slot("obs:plane", sl, l.slots)?;
+        plane_at(&l, c, y, x, sl)
+    })?;
+    r.raw_set("plane", f)?;
+    let s = shared.clone();
+    let f = lua.create_function(move |_, (what, planes, name): (String, bool, String)| {
+        let l = lock(&s.live);
+        let map = if planes {
+            &l.plane_index
+        } else {
+            &l.vector_index
+        };
+        named(&what, map, &name).map(|_| ())
+    })?;
+    r.raw_set("unknown", f)?;
+    for (name, reward) in [("reward", true), ("cost", false)] {
         let s = shared.clone();
-        let f = lua.create_function(move |_, (_, i, sl): (bool, Integer, Option<Integer>)| {
+        let f = lua.create_function(move |_, (_, sl): (bool, Option<Integer>)| {
             let l = lock(&s.live);
-            let i = index("obs:vector", i, l.features)?;
-            let sl = slot("obs:vector", sl, l.slots)?;
-            Ok(l.vector.get(sl * l.features + i).map(|&v| v as f64))
+            let sl = slot(if reward { "obs:reward" } else { "obs:cost" }, sl, l.slots)?;
+            let row = if reward { &l.reward } else { &l.cost };
+            Ok(row.get(sl).map(|&v| v as f64))
         })?;
-        m.raw_set("vector", f)?;
+        r.raw_set(name, f)?;
+    }
+    let s = shared.clone();
+    r.raw_set(
+        "step",
+        lua.create_function(move |_, ()| Ok(lock(&s.live).step))?,
+    )?;
+    let s = shared.clone();
+    r.raw_set(
+        "env",
+        lua.create_function(move |_, ()| Ok(lock(&s.live).env))?,
+    )?;
+    type Field = fn(&Event) -> Value;
+    let fields: [(&str, Field); 6] = [
+        ("kind", |e| Value::Integer(e.kind as i64)),
+        ("player", |e| Value::Integer(e.player as i64)),
+        ("unit", |e| Value::Integer(e.unit as i64)),
+        ("x", |e| Value::Integer(e.x as i64)),
+        ("y", |e| Value::Integer(e.y as i64)),
+        ("value", |e| Value::Number(e.value as f64)),
+    ];
+    for (name, field) in fields {
         let s = shared.clone();
-        let f = lua.create_function(
-            move |_, (_, name, sl): (bool, mlua::LuaString, Option<Integer>)| {
-                let l = lock(&s.live);
-                let i = named("obs:vector_named", &l.vector_index, &name.to_str()?)?;
-                let sl = slot("obs:vector_named", sl, l.slots)?;
-                Ok(l.vector.get(sl * l.features + i).map(|&v| v as f64))
-            },
-        )?;
-        m.raw_set("vector_named", f)?;
-        type PlaneArgs = (bool, Integer, Integer, Integer, Option<Integer>);
+        let f = lua.create_function(move |_, i: Integer| Ok(field(&event_at(&s, i)?)))?;
+        r.raw_set(name, f)?;
+    }
+    let s = shared.clone();
+    let f = lua.create_function(move |_, i: Integer| Ok(kind_name(event_at(&s, i)?.kind)))?;
+    r.raw_set("name", f)?;
+    let s = shared.clone();
+    let f = lua.create_function(move |_, i: Integer| {
+        let e = event_at(&s, i)?;
+        Ok(format!(
+            "event{{kind = {}, player = {}, unit = {}, x = {}, y = {}, value = {}}}",
+            kind_name(e.kind),
+            e.player,
+            e.unit,
+            e.x,
+            e.y,
+            e.value
+        ))
+    })?;
+    r.raw_set("describe", f)?;
+    for (name, sum) in [("count", false), ("sum", true)] {
         let s = shared.clone();
-        let f = lua.create_function(move |_, (_, c, y, x, sl): PlaneArgs| {
+        let what = if sum { "events:sum" } else { "events:count" };
+        let f = lua.create_function(move |_, (_, k, p): (bool, Value, Option<i32>)| {
+            let kind = parse_kind(what, &k)?;
             let l = lock(&s.live);
-            let c = index("obs:plane: channel", c, l.channels)?;
-            let sl = slot("obs:plane", sl, l.slots)?;
-            plane_at(&l, c, y, x, sl)
-        })?;
-        m.raw_set("plane", f)?;
-        type NamedPlaneArgs = (bool, mlua::LuaString, Integer, Integer, Option<Integer>);
-        let s = shared.clone();
-        let f = lua.create_function(move |_, (_, name, y, x, sl): NamedPlaneArgs| {
-            let l = lock(&s.live);
-            let c = named("obs:plane_named", &l.plane_index, &name.to_str()?)?;
-            let sl = slot("obs:plane_named", sl, l.slots)?;
-            plane_at(&l, c, y, x, sl)
-        })?;
-        m.raw_set("plane_named", f)?;
-        for (name, reward) in [("reward", true), ("cost", false)] {
-            let s = shared.clone();
-            let f = lua.create_function(move |_, (_, sl): (bool, Option<Integer>)| {
-                let l = lock(&s.live);
-                let sl = slot(if reward { "obs:reward" } else { "obs:cost" }, sl, l.slots)?;
-                let row = if reward { &l.reward } else { &l.cost };
-                Ok(row.get(sl).map(|&v| v as f64))
-            })?;
-            m.raw_set(name, f)?;
-        }
-        let s = shared.clone();
-        let fields = lua.create_function(move |_, (_, k): (bool, Value)| {
-            let l = lock(&s.live);
-            Ok(match k.as_string().map(|s| s.as_bytes()).as_deref() {
-                Some(b"step") => Value::Integer(l.step as i64),
-                Some(b"env") => Value::Integer(l.env as i64),
-                _ => Value::Nil,
+            let hits = l.events.iter().filter(|e| matching(e, kind, p));
+            Ok(if sum {
+                Value::Number(hits.map(|e| e.value as f64).sum())
+            } else {
+                Value::Integer(hits.count() as i64)
             })
         })?;
-        let obs: Table = view.call(("obs", &m, fields, Value::Nil))?;
+        r.raw_set(name, f)?;
+    }
+    let s = shared.clone();
+    r.raw_set(
+        "len",
+        lua.create_function(move |_, _: bool| Ok(lock(&s.live).events.len()))?,
+    )?;
+    Ok(r)
+}
 
-        let cache = Arc::new(Mutex::new(Vec::new()));
-        let em = lua.create_table()?;
-        for (name, sum) in [("count", false), ("sum", true)] {
-            let s = shared.clone();
-            let what = if sum { "events:sum" } else { "events:count" };
-            let f = lua.create_function(move |_, (_, k, p): (bool, Value, Option<i32>)| {
-                let kind = parse_kind(what, &k)?;
-                let l = lock(&s.live);
-                let hits = l.events.iter().filter(|e| matching(e, kind, p));
-                Ok(if sum {
-                    Value::Number(hits.map(|e| e.value as f64).sum())
-                } else {
-                    Value::Integer(hits.count() as i64)
-                })
-            })?;
-            em.raw_set(name, f)?;
-        }
-        let (s, c) = (shared.clone(), cache.clone());
-        let at = lua.create_function(move |lua, (_, i): (bool, Value)| {
-            let Value::Integer(i) = i else {
-                return Ok(Value::Nil);
-            };
-            let n = lock(&s.live).events.len();
-            if i < 1 || i as u64 > n as u64 {
-                return Ok(Value::Nil);
-            }
-            Ok(Value::UserData(event_proxy(lua, &s, &c, i as usize - 1)?))
-        })?;
-        let s = shared.clone();
-        let len = lua.create_function(move |_, _: bool| Ok(lock(&s.live).events.len()))?;
-        let events: Table = view.call(("events", em, at, len))?;
+impl Views {
+    pub(crate) fn new(lua: &Lua, shared: &Arc<Shared>, view: &Function) -> mlua::Result<Views> {
+        let r = accessors(lua, shared)?;
+        let chunk = lua
+            .load(include_str!("views.lua"))
+            .set_name("=views")
+            .set_mode(ChunkMode::Text);
+        let (obs, events, bind, dispatch) = chunk.call((r, view))?;
         Ok(Views {
             obs,
-            obs_methods: m,
             events,
-            cache,
+            bind,
+            dispatch,
         })
     }
 
-    /// Constants of the bound spec, as `obs.slot_count` and friends.
-    pub(crate) fn bind(&self, spec: &EnvSpec) -> mlua::Result<()> {
-        let m = &self.obs_methods;
-        m.raw_set("slot_count", spec.host_slots())?;
-        m.raw_set("vector_len", spec.vector.len())?;
-        m.raw_set("channels", spec.planes.channels)?;
-        m.raw_set("height", spec.planes.height)?;
-        m.raw_set("width", spec.planes.width)?;
-        Ok(())
+    /// Constants of the bound spec (`obs.slot_count` and friends) and the name indices.
+    pub(crate) fn bind(&self, lua: &Lua, spec: &EnvSpec) -> mlua::Result<()> {
+        let c = lua.create_table()?;
+        c.raw_set("slot_count", spec.host_slots())?;
+        c.raw_set("vector_len", spec.vector.len())?;
+        c.raw_set("channels", spec.planes.channels)?;
+        c.raw_set("height", spec.planes.height)?;
+        c.raw_set("width", spec.planes.width)?;
+        let index = |names: &[String]| -> mlua::Result<Table> {
+            let t = lua.create_table()?;
+            for (i, n) in names.iter().enumerate() {
+                t.raw_set(n.as_str(), i + 1)?;
+            }
+            Ok(t)
+        };
+        self.bind
+            .call::<()>((c, index(&spec.vector.names)?, index(&spec.planes.names)?))
     }
 }

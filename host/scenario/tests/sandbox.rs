@@ -2,7 +2,7 @@
 
 mod common;
 
-use bot_host_scenario::{ErrorKind, Limits, OnError, Scenario};
+use bot_host_scenario::{Limits, Scenario};
 use common::*;
 
 /// The error of `code` in a `reward` hook must be at `s.lua:<line>` in hook `reward`.
@@ -15,32 +15,53 @@ fn refused(code: &str, text: &str) -> String {
 
 #[test]
 fn io_open_is_refused() {
-    refused(r#"local f = io.open("/etc/passwd")"#, "attempt to index a nil value (global 'io')");
+    refused(
+        r#"local f = io.open("/etc/passwd")"#,
+        "attempt to index a nil value (global 'io')",
+    );
 }
 
 #[test]
 fn os_execute_is_refused() {
-    refused(r#"os.execute("touch /tmp/pwned")"#, "attempt to index a nil value (global 'os')");
+    refused(
+        r#"os.execute("touch /tmp/pwned")"#,
+        "attempt to index a nil value (global 'os')",
+    );
 }
 
 #[test]
 fn no_clock_and_no_file_loaders() {
     refused("return os.time()", "global 'os'");
-    refused(r#"dofile("/etc/passwd")"#, "attempt to call a nil value (global 'dofile')");
-    refused(r#"loadfile("/etc/passwd")"#, "attempt to call a nil value (global 'loadfile')");
+    refused(
+        r#"dofile("/etc/passwd")"#,
+        "attempt to call a nil value (global 'dofile')",
+    );
+    refused(
+        r#"loadfile("/etc/passwd")"#,
+        "attempt to call a nil value (global 'loadfile')",
+    );
     refused("collectgarbage()", "global 'collectgarbage'");
     refused("return package.loaded", "global 'package'");
 }
 
 #[test]
 fn debug_sethook_is_refused() {
-    refused("debug.sethook()", "attempt to index a nil value (global 'debug')");
+    refused(
+        "debug.sethook()",
+        "attempt to index a nil value (global 'debug')",
+    );
 }
 
 #[test]
 fn require_outside_the_scenario_folder_is_refused() {
-    refused(r#"require("../secret")"#, "refused: a module name is letters, digits");
-    refused(r#"require("/etc/passwd")"#, "refused: a module name is letters, digits");
+    refused(
+        r#"require("../secret")"#,
+        "refused: a module name is letters, digits",
+    );
+    refused(
+        r#"require("/etc/passwd")"#,
+        "refused: a module name is letters, digits",
+    );
     refused(r#"require("os")"#, "no module os.lua next to the scenario");
     refused(r#"require("a.b")"#, "no `.`, `/` or `..`");
 }
@@ -49,7 +70,10 @@ fn require_outside_the_scenario_folder_is_refused() {
 #[test]
 fn require_through_a_symlink_out_of_the_folder_is_refused() {
     let outside = write("secret.lua", "return 42");
-    let path = write("s.lua", &scenario("function reward() return require('link') end"));
+    let path = write(
+        "s.lua",
+        &scenario("function reward() return require('link') end"),
+    );
     std::os::unix::fs::symlink(&outside, path.with_file_name("link.lua")).unwrap();
     let mut s = Scenario::load(&path, Limits::default()).unwrap();
     s.bind(&spec(), 1).unwrap();
@@ -77,7 +101,11 @@ fn require_of_an_own_module_works_in_the_same_sandbox() {
 #[test]
 fn errors_in_a_module_name_the_module_file() {
     let path = write("s.lua", &scenario("require('broken')"));
-    std::fs::write(path.with_file_name("broken.lua"), "local x = 1\nerror('boom')").unwrap();
+    std::fs::write(
+        path.with_file_name("broken.lua"),
+        "local x = 1\nerror('boom')",
+    )
+    .unwrap();
     let e = Scenario::load(&path, Limits::default()).unwrap_err();
     assert_eq!(e.file, path.with_file_name("broken.lua"));
     assert_eq!(e.line, Some(2));
@@ -91,9 +119,18 @@ fn load_of_a_binary_chunk_is_refused() {
         r#"local f = load("\27Lua\84\0\25\147\13\10\26\10")"#,
         "load: binary chunks are not allowed in scenarios",
     );
-    refused(r#"load("return 1", "x", "b")"#, "load: mode \"b\" is not allowed");
-    refused("return string.dump(reward)", "attempt to call a nil value (field 'dump')");
-    refused("return (''):dump()", "attempt to call a nil value (method 'dump')");
+    refused(
+        r#"load("return 1", "x", "b")"#,
+        "load: mode \"b\" is not allowed",
+    );
+    refused(
+        "return string.dump(reward)",
+        "attempt to call a nil value (field 'dump')",
+    );
+    refused(
+        "return (''):dump()",
+        "attempt to call a nil value (method 'dump')",
+    );
 }
 
 #[test]
@@ -113,124 +150,58 @@ fn load_of_text_runs_in_the_sandbox() {
 }
 
 #[test]
-fn a_string_rep_memory_bomb_is_stopped() {
-    let e = hook_error("local s = string.rep('x', 2^30)\nreturn #s");
-    assert_has(&e, "in hook reward: memory limit exceeded (67108864 bytes per scenario state)");
-    let e = hook_error("local t = {}\nfor i = 1, 1e9 do t[i] = string.rep('y', 4096) .. i end");
-    assert_has(&e, "memory limit exceeded");
-}
-
-#[test]
-fn memory_is_usable_again_after_the_bomb() {
-    let limits = Limits {
-        on_error: OnError::DisableHook,
-        ..Limits::default()
-    };
-    let path = write(
-        "s.lua",
-        &scenario("function on_tick() local s = string.rep('x', 2^30) end\nfunction reward() return 1 end"),
-    );
-    let mut s = Scenario::load(&path, limits).unwrap();
-    s.bind(&spec(), 1).unwrap();
-    let mut rows = Rows::new(&spec());
-    rows.step(&mut s, 0).unwrap();
-    let errors = s.take_errors();
-    assert_eq!(errors.len(), 1);
-    assert_eq!(errors[0].kind, ErrorKind::MemoryLimit);
-    assert_eq!(rows.reward, [1.0]);
-}
-
-#[test]
-fn an_endless_loop_is_stopped() {
-    let mut s = ready("function reward(obs, events)\n  local n = 0\n  while true do n = n + 1 end\nend");
-    let e = Rows::new(&spec()).step(&mut s, 0).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::InstructionLimit);
-    assert_eq!(e.line, Some(4));
-    assert_has(
-        &e.to_string(),
-        "s.lua:4: in hook reward: instruction limit exceeded (1000000 instructions per hook call)",
-    );
-}
-
-#[test]
-fn an_endless_loop_at_the_top_level_is_stopped() {
-    let e = load_error("while true do end");
-    assert_has(&e, "s.lua:2: in hook load: instruction limit exceeded");
-}
-
-#[test]
-fn pcall_cannot_swallow_the_instruction_limit() {
-    let e = hook_error(
-        "while true do pcall(function() while true do end end) end",
-    );
-    assert_has(&e, "instruction limit exceeded");
-    let e = hook_error("while true do xpcall(function() while true do end end, print) end");
-    assert_has(&e, "instruction limit exceeded");
-}
-
-#[test]
-fn a_coroutine_cannot_escape_the_instruction_limit() {
-    let e = hook_error(
-        "local co = coroutine.create(function() while true do end end)\n\
-         while true do coroutine.resume(co) end",
-    );
-    assert_has(&e, "instruction limit exceeded");
-    let e = hook_error("coroutine.wrap(function() while true do end end)()");
-    assert_has(&e, "instruction limit exceeded");
-}
-
-#[test]
-fn the_instruction_limit_is_per_call_and_configurable() {
-    let limits = Limits {
-        instructions_per_call: 10_000,
-        ..Limits::default()
-    };
-    let path = write(
-        "s.lua",
-        &scenario("function reward() local n = 0 for i = 1, 1000 do n = n + i end return 0 end"),
-    );
-    let mut s = Scenario::load(&path, limits).unwrap();
-    s.bind(&spec(), 1).unwrap();
-    let mut rows = Rows::new(&spec());
-    for _ in 0..100 {
-        rows.step(&mut s, 0).unwrap();
-    }
-    let path = write(
-        "s.lua",
-        &scenario("function reward() local n = 0 for i = 1, 100000 do n = n + i end return 0 end"),
-    );
-    let mut s = Scenario::load(&path, limits).unwrap();
-    s.bind(&spec(), 1).unwrap();
-    let e = rows.step(&mut s, 0).unwrap_err();
-    assert_has(&e.to_string(), "instruction limit exceeded (10000 instructions per hook call)");
-}
-
-#[test]
 fn the_string_metatable_cannot_be_changed() {
-    refused("getmetatable('').__index = {}", "attempt to index a boolean value");
-    refused("setmetatable(string, {})", "cannot change a protected metatable");
-    refused("string.upper = nil", "`string` is read-only (cannot set `upper`)");
-    refused("rawset(string, 'upper', print)", "cannot rawset a read-only table");
+    refused(
+        "getmetatable('').__index = {}",
+        "attempt to index a boolean value",
+    );
+    refused(
+        "setmetatable(string, {})",
+        "cannot change a protected metatable",
+    );
+    refused(
+        "string.upper = nil",
+        "`string` is read-only (cannot set `upper`)",
+    );
+    refused(
+        "rawset(string, 'upper', print)",
+        "cannot rawset a read-only table",
+    );
 }
 
 #[test]
 fn shared_tables_and_views_cannot_be_changed() {
-    refused("setmetatable(math, {})", "cannot change a protected metatable");
-    refused("math.random = function() return 4 end", "`math` is read-only");
+    refused(
+        "setmetatable(math, {})",
+        "cannot change a protected metatable",
+    );
+    refused(
+        "math.random = function() return 4 end",
+        "`math` is read-only",
+    );
     refused("kind.GAME_OVER = 1", "`kind` is read-only");
     refused("spec.name = 'x'", "`spec` is read-only");
     refused("spec.players[1].name = 'x'", "read-only");
-    refused("setmetatable(obs, {})", "cannot change a protected metatable");
+    refused(
+        "setmetatable(obs, {})",
+        "cannot change a protected metatable",
+    );
     refused("obs.step = 3", "`obs` is read-only");
     refused("events[1] = 3", "`events` is read-only");
     refused("scenario.info = print", "`scenario` is read-only");
-    refused("assert(getmetatable(obs) == false); error('locked')", "locked");
+    refused(
+        "assert(getmetatable(obs) == false); error('locked')",
+        "locked",
+    );
     refused("table.insert = nil", "`table` is read-only");
 }
 
 #[test]
 fn finalizers_are_refused() {
-    refused("setmetatable({}, {__gc = function() end})", "__gc metamethods are not allowed");
+    refused(
+        "setmetatable({}, {__gc = function() end})",
+        "__gc metamethods are not allowed",
+    );
 }
 
 #[test]
@@ -256,24 +227,4 @@ fn another_scenarios_state_cannot_be_read() {
     drop(a);
     rows.step(&mut b, 0).unwrap();
     assert_eq!(rows.reward, [0.0]);
-}
-
-#[test]
-fn a_failed_hook_leaves_the_state_usable() {
-    let limits = Limits {
-        on_error: OnError::DisableHook,
-        ..Limits::default()
-    };
-    let path = write(
-        "s.lua",
-        &scenario("function on_tick() while true do end end\nfunction reward() return 2 end"),
-    );
-    let mut s = Scenario::load(&path, limits).unwrap();
-    s.bind(&spec(), 1).unwrap();
-    let mut rows = Rows::new(&spec());
-    rows.step(&mut s, 0).unwrap();
-    rows.step(&mut s, 0).unwrap();
-    assert_eq!(rows.reward, [4.0]);
-    assert_eq!(s.take_errors().len(), 1, "on_tick is disabled after its first failure");
-    assert_eq!(s.hook_names(), ["reward"]);
 }

@@ -48,6 +48,9 @@ impl CheckReport {
 }
 
 pub fn run(search: &SearchPath, args: &CheckArgs) -> anyhow::Result<ExitCode> {
+    if let Some(s) = &args.scenario {
+        return check_scenario(search, args, s);
+    }
     let mut options = serde_json::Map::new();
     for (k, v) in &args.options {
         options.insert(k.clone(), v.clone());
@@ -89,6 +92,74 @@ pub fn run(search: &SearchPath, args: &CheckArgs) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::FAILURE
     })
+}
+
+/// `check --scenario S`: load it in the sandbox, run `on_init`, bind it to a real pool of its
+/// bridge and run every hook once on a zeroed step.
+fn check_scenario(
+    search: &SearchPath,
+    args: &CheckArgs,
+    scenario: &std::path::Path,
+) -> anyhow::Result<ExitCode> {
+    let path = crate::scenario::resolve(scenario, args.plugin.as_deref())?;
+    let mut options = serde_json::Map::new();
+    for (k, v) in &args.options {
+        options.insert(k.clone(), v.clone());
+    }
+    let setup = bot_host_scenario::BridgeSetup {
+        map: args.map.clone(),
+        options,
+        opponent: None,
+        agent_seat: None,
+    };
+    let limits = bot_host_scenario::Limits::default();
+    let result = bot_host_scenario::validate(&path, limits, setup, |info, setup| {
+        let plugin = super::load(args.plugin.as_deref().unwrap_or(&info.bridge), search)
+            .map_err(|e| format!("{e:#}"))?;
+        let mut opts = serde_json::Value::Object(setup.options.clone());
+        if let Some(m) = &setup.map {
+            opts["map"] = m.as_str().into();
+        }
+        let config = serde_json::json!({ "options": opts });
+        Pool::create(&plugin, &config, 1)
+            .map(|p| p.spec().clone())
+            .map_err(|e| e.to_string())
+    });
+    match result {
+        Ok(v) => {
+            println!("check scenario {} ({})", v.info.name, path.display());
+            println!(
+                "  ok   bridge                 {} (api {})",
+                v.info.bridge, v.info.api
+            );
+            println!(
+                "  ok   on_init                map {:?}, opponent {:?}, seat {:?}, options {}",
+                v.setup.map,
+                v.setup.opponent,
+                v.setup.agent_seat,
+                serde_json::Value::Object(v.setup.options.clone())
+            );
+            println!("  ok   hooks                  {}", v.hooks.join(", "));
+            println!(
+                "  ok   one zeroed step        reward {:?}, cost {:?}, terminated {}, truncated {}",
+                v.reward, v.cost, v.terminated, v.truncated
+            );
+            for line in &v.log {
+                println!("       log: {line}");
+            }
+            println!("  passed");
+            Ok(ExitCode::SUCCESS)
+        }
+        Err(e) => {
+            println!(
+                "check scenario {}
+  FAIL {e}
+  FAILED",
+                path.display()
+            );
+            Ok(ExitCode::FAILURE)
+        }
+    }
 }
 
 /// Run every check on `plugin` with bridge `options`.

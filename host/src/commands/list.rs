@@ -60,7 +60,15 @@ pub fn run(search: &SearchPath) -> anyhow::Result<ExitCode> {
         yes(b.cudnn),
         b.threads
     );
-    println!("scenarios: none shipped yet");
+    let scenarios = crate::scenario::shipped();
+    if scenarios.is_empty() {
+        println!("scenarios: none found (looked in ./scenarios and $BOT_HOST_SCENARIO_PATH)");
+    } else {
+        println!("scenarios (--scenario NAME or a path):");
+        for (bridge, names) in scenarios {
+            println!("  {bridge}: {}", names.join(", "));
+        }
+    }
     Ok(ExitCode::SUCCESS)
 }
 

@@ -26,6 +26,48 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     }
 }
 
+/// Bridge options, opponent and seat after the `--scenario`'s `on_init` (if any) changed the
+/// flags' values, and what each worker needs to load the scenario itself.
+pub fn apply_scenario(
+    plugin: &Plugin,
+    args: &crate::cli::PlayArgs,
+) -> anyhow::Result<(
+    serde_json::Value,
+    Option<String>,
+    usize,
+    Option<crate::runner::ScenarioSetup>,
+)> {
+    let options = args.game.options_json();
+    let Some(spec) = &args.game.scenario else {
+        return Ok((options, args.opponent.clone(), args.seat, None));
+    };
+    let path = crate::scenario::resolve(spec, Some(plugin.name()))?;
+    let mut setup = bot_host_scenario::BridgeSetup {
+        map: args.game.map.clone(),
+        options: options.as_object().cloned().unwrap_or_default(),
+        opponent: args.opponent.clone(),
+        agent_seat: Some(args.seat),
+    };
+    setup.options.remove("map");
+    let initial = setup.clone();
+    let limits = args.game.scenario_limits();
+    crate::scenario::configure(&path, limits, plugin.name(), &mut setup)?;
+    let mut options = serde_json::Value::Object(setup.options.clone());
+    if let Some(map) = &setup.map {
+        options["map"] = map.as_str().into();
+    }
+    Ok((
+        options,
+        setup.opponent.clone(),
+        setup.agent_seat.unwrap_or(args.seat),
+        Some(crate::runner::ScenarioSetup {
+            path,
+            limits,
+            setup: initial,
+        }),
+    ))
+}
+
 /// Find and load `--plugin`.
 pub fn load(spec: &str, search: &SearchPath) -> anyhow::Result<Arc<Plugin>> {
     let path = find_plugin(spec, search)?;

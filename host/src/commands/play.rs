@@ -3,7 +3,7 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::cli::PlayArgs;
@@ -13,22 +13,10 @@ use crate::report::{Summary, csv, table};
 use crate::runner::{PlaySetup, play};
 
 pub fn run(search: &SearchPath, args: &PlayArgs) -> anyhow::Result<ExitCode> {
-    if let Some(s) = &args.game.scenario {
-        bail!(
-            "--scenario {}: Lua scenarios need the scenario runtime, which this build does not have yet",
-            s.display()
-        );
-    }
     let plugin = super::load(&args.game.plugin, search)?;
-    let options = args.game.options_json();
+    let (options, opponent, seat, scenario) = super::apply_scenario(&plugin, args)?;
     let players = player_count(&plugin, &options)?;
-    let lineup = Lineup::new(
-        &plugin,
-        players,
-        &args.agent,
-        args.opponent.as_deref(),
-        args.seat,
-    )?;
+    let lineup = Lineup::new(&plugin, players, &args.agent, opponent.as_deref(), seat)?;
     let episodes = args.episodes as usize;
     let threads = args
         .threads
@@ -43,6 +31,7 @@ pub fn run(search: &SearchPath, args: &PlayArgs) -> anyhow::Result<ExitCode> {
         seed: args.seed,
         envs_per_thread: envs,
         threads: threads.min(episodes),
+        scenario,
     };
     let progress = if args.json {
         ProgressBar::hidden()
@@ -77,8 +66,8 @@ pub fn run(search: &SearchPath, args: &PlayArgs) -> anyhow::Result<ExitCode> {
             "{} · {} (seat {}) vs {} · {} episodes · seed {} · {} threads x {} envs · {}",
             setup.plugin.name(),
             args.agent,
-            args.seat,
-            args.opponent.as_deref().unwrap_or("random"),
+            seat,
+            opponent.as_deref().unwrap_or("random"),
             episodes,
             args.seed,
             setup.threads,

@@ -43,6 +43,7 @@ pub fn run(search: &SearchPath, args: &ServeArgs) -> anyhow::Result<ExitCode> {
         seed: 0,
         envs_per_thread: 1,
         threads: 1,
+        scenario: None,
     };
     eprintln!(
         "serving `{}` for {} on {}:{}",
