@@ -180,7 +180,10 @@ impl UnitTypeTable {
 
     /// The id of the type named `name` (the engine's names, case-sensitive).
     pub fn by_name(&self, name: &str) -> Option<TypeId> {
-        TYPE_NAMES.iter().position(|n| *n == name).map(|i| i as TypeId)
+        TYPE_NAMES
+            .iter()
+            .position(|n| *n == name)
+            .map(|i| i as TypeId)
     }
 
     /// The largest attack range in the table (3), which sizes the GridNet attack window.

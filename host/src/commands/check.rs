@@ -246,7 +246,7 @@ pub fn check_plugin(plugin: &Arc<Plugin>, options: &serde_json::Value, steps: u6
     ));
     items.push((
         "built-in bots",
-        check_bots(plugin, defaults.len(), options, steps),
+        check_bots(plugin, &defaults, options, steps),
     ));
     drop(pool);
     items.push(("create/destroy", check_create_destroy(plugin, &all_host)));
@@ -656,31 +656,40 @@ fn check_render(pool: &mut Pool) -> Outcome {
     }
 }
 
+/// Each built-in bot plays a short game: against a host agent where the game has a second
+/// slot the host may drive, else alone against the outside world.
 fn check_bots(
     plugin: &Arc<Plugin>,
-    players: usize,
+    defaults: &[bot_host_sdk::PlayerSlot],
     options: &serde_json::Value,
     steps: u64,
 ) -> Outcome {
-    let bots = &plugin.describe().bots;
+    let bots: Vec<&String> = plugin
+        .describe()
+        .bots
+        .iter()
+        .filter(|b| !matches!(b.as_str(), "external" | "host"))
+        .collect();
     if bots.is_empty() {
         return Ok("none".into());
     }
-    for bot in bots {
-        let lineup: Vec<&str> = (0..players)
-            .map(|i| {
-                if i == 0 && players > 1 {
-                    "host"
-                } else {
-                    bot.as_str()
-                }
+    let ours: Vec<usize> = (0..defaults.len())
+        .filter(|&i| defaults[i].driver != SlotDriver::External)
+        .collect();
+    for bot in &bots {
+        let lineup: Vec<&str> = (0..defaults.len())
+            .map(|i| match ours.iter().position(|&o| o == i) {
+                None => "external",
+                Some(0) if ours.len() > 1 => "host",
+                Some(_) => bot.as_str(),
             })
             .collect();
         let config = serde_json::json!({ "players": lineup, "options": options });
         let mut pool = Pool::create(plugin, &config, 2).map_err(|e| format!("{bot}: {e}"))?;
         trajectories(&mut pool, &[1, 2], steps, true).map_err(|e| format!("{bot}: {e}"))?;
     }
-    Ok(format!("{} played without error", bots.join(", ")))
+    let names: Vec<&str> = bots.iter().map(|b| b.as_str()).collect();
+    Ok(format!("{} played without error", names.join(", ")))
 }
 
 fn check_create_destroy(plugin: &Arc<Plugin>, config: &serde_json::Value) -> Outcome {

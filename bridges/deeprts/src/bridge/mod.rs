@@ -1,0 +1,310 @@
+//! The `Bridge` adapter: options and player line-up to a pool of engine games, one decision per
+//! player then `frame_skip` ticks per step, scenario verdicts, events, observations and masks
+//! written into the host's rows. Nothing here allocates per step.
+
+mod events;
+mod setup;
+
+use bot_host_sdk::rng::mix_seed;
+use bot_host_sdk::{
+    Bridge, BridgeError, Config, Describe, Driver, EnvOut, EnvSpec, Event, Planes, event_kind,
+};
+
+use crate::bots::{BOT_NAMES, Bot};
+use crate::engine::{Action, ActionSet, Game, MAX_PLAYERS, Map};
+use crate::observation::{self, TILE_PIXELS};
+use crate::options::{self, OPTIONS, Settings};
+use crate::scenario::Tracker;
+
+/// Capacity of the per-step event list.
+pub(crate) const MAX_EVENTS: usize = 64;
+
+/// The bridge: a pool of Deep RTS games of one scenario.
+#[derive(Debug)]
+pub struct DeepRts {
+    spec: EnvSpec,
+    settings: Settings,
+    /// For each host row, its player (game order).
+    host_players: Vec<usize>,
+    envs: Vec<Env>,
+}
+
+#[derive(Debug)]
+struct Env {
+    game: Game,
+    /// Per player: `Some` when a built-in bot drives it.
+    bots: Vec<Option<Bot>>,
+    tracker: Tracker,
+    steps: u64,
+    over: bool,
+    winner: i32,
+    returns: [f64; 2],
+    costs: [f64; 2],
+    episodes: u64,
+}
+
+impl DeepRts {
+    /// The engine game of env `env` (tests and tools).
+    pub fn game(&self, env: usize) -> &Game {
+        &self.envs[env].game
+    }
+
+    /// Mutable access to env `env`'s game (tests and custom setups between steps).
+    pub fn game_mut(&mut self, env: usize) -> &mut Game {
+        &mut self.envs[env].game
+    }
+
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    fn observe(&mut self, env: usize, out: &mut EnvOut<'_>) {
+        let e = &mut self.envs[env];
+        let set = self.settings.actions;
+        if set == ActionSet::Seed13 {
+            for p in 0..e.game.players().len() {
+                e.game.ensure_selection(p);
+            }
+        }
+        let progress = e.steps as f32 / self.settings.max_steps as f32;
+        for (row, &p) in self.host_players.iter().enumerate() {
+            let mut s = out.slot(row);
+            if let Planes::F32(planes) = &mut s.planes {
+                observation::write_planes(&e.game, p, self.settings.planes, planes);
+            }
+            observation::write_vector(&e.game, p, progress, s.vector);
+            let mut any = false;
+            for (m, &a) in s.mask.iter_mut().zip(set.actions()) {
+                let legal = e.game.is_legal(p, a);
+                *m = legal as u8;
+                any |= legal;
+            }
+            if !any {
+                s.mask.fill(1);
+            }
+        }
+    }
+}
+
+impl Bridge for DeepRts {
+    fn describe() -> Describe {
+        let mut opts = serde_json::Map::new();
+        for (name, text) in OPTIONS {
+            opts.insert(name.to_owned(), serde_json::Value::String(text.to_owned()));
+        }
+        Describe {
+            name: "deeprts".into(),
+            version: env!("CARGO_PKG_VERSION").into(),
+            description: "Native Deep RTS: gold collect, lava maze and 1v1 scenarios; 16 \
+                          selection-based actions (or the seed's 13); players: gold_collect and \
+                          lava_maze [host], one_v_one [host, rules] by default"
+                .into(),
+            bots: BOT_NAMES.iter().map(|s| (*s).to_owned()).collect(),
+            best: "rules".into(),
+            maps: Map::builtin_names(),
+            options: opts,
+        }
+    }
+
+    fn create(config: &Config, num_envs: usize) -> Result<Self, BridgeError> {
+        let settings = options::settings(config)?;
+        let kind = settings.rules.kind;
+        let players = config
+            .players
+            .clone()
+            .unwrap_or_else(|| setup::default_players(kind));
+        setup::check_players(kind, &players)?;
+        debug_assert!(players.len() <= MAX_PLAYERS);
+        let map = &settings.map;
+        let tiles = map.tiles.len();
+        // Each env gets its own freshly built game and bots: a clone would keep only the
+        // lengths of the preallocated buffers, not their capacity, and allocate while playing.
+        let make_env = || -> Result<Env, BridgeError> {
+            Ok(Env {
+                game: Game::new(map, settings.config.clone(), players.len(), 0)
+                    .map_err(BridgeError)?,
+                bots: players
+                    .iter()
+                    .map(|d| match d {
+                        Driver::Bridge(name) => Bot::by_name(name, tiles),
+                        _ => None,
+                    })
+                    .collect(),
+                tracker: Tracker::default(),
+                steps: 0,
+                over: true,
+                winner: -1,
+                returns: [0.0; 2],
+                costs: [0.0; 2],
+                episodes: 0,
+            })
+        };
+        let envs = (0..num_envs)
+            .map(|_| make_env())
+            .collect::<Result<Vec<_>, _>>()?;
+        let host_players: Vec<usize> = players
+            .iter()
+            .enumerate()
+            .filter(|(_, d)| **d == Driver::Host)
+            .map(|(i, _)| i)
+            .collect();
+        let spec = setup::spec(&settings, &players);
+        Ok(DeepRts {
+            spec,
+            settings,
+            host_players,
+            envs,
+        })
+    }
+
+    fn spec(&self) -> &EnvSpec {
+        &self.spec
+    }
+
+    fn reset(&mut self, env: usize, seed: u64, out: &mut EnvOut<'_>) -> Result<(), BridgeError> {
+        let e = &mut self.envs[env];
+        e.game.reset(mix_seed(seed));
+        for (p, bot) in e.bots.iter_mut().enumerate() {
+            if let Some(b) = bot {
+                b.reset(mix_seed(seed ^ (0xB07_0000 + p as u64)));
+            }
+        }
+        e.tracker.reset(&e.game, &self.settings.rules);
+        e.steps = 0;
+        e.over = false;
+        e.winner = -1;
+        e.returns = [0.0; 2];
+        e.costs = [0.0; 2];
+        e.episodes += 1;
+        self.observe(env, out);
+        Ok(())
+    }
+
+    fn step(
+        &mut self,
+        env: usize,
+        actions: &[i32],
+        out: &mut EnvOut<'_>,
+    ) -> Result<(), BridgeError> {
+        let set = self.settings.actions;
+        let e = &mut self.envs[env];
+        if e.over {
+            return Err(BridgeError(format!(
+                "env {env}: episode is over; reset it first"
+            )));
+        }
+        e.game.clear_events();
+        let n = e.game.players().len();
+        let mut chosen = [Action::NoAction; MAX_PLAYERS];
+        let mut row = 0;
+        for (p, c) in chosen.iter_mut().enumerate().take(n) {
+            *c = match &mut e.bots[p] {
+                Some(bot) => bot.act(&e.game, p, set),
+                None => {
+                    let a = set.actions()[actions[row] as usize];
+                    row += 1;
+                    a
+                }
+            };
+        }
+        for (p, &a) in chosen.iter().enumerate().take(n) {
+            if !e.game.do_action(p, a) {
+                let idx = set.actions().iter().position(|&x| x == a).unwrap_or(0);
+                out.events.push(Event {
+                    kind: event_kind::ACTION_FAILED,
+                    player: p as i32,
+                    unit: -1,
+                    x: -1,
+                    y: -1,
+                    value: idx as f32,
+                });
+            }
+        }
+        for _ in 0..self.settings.frame_skip {
+            e.game.update();
+            if e.game.is_terminal() {
+                break;
+            }
+        }
+        e.steps += 1;
+        let v = self.settings.rules.judge(&e.game, &mut e.tracker, e.steps);
+        let truncated = !v.terminated && e.steps >= self.settings.max_steps;
+        for (r, &p) in self.host_players.iter().enumerate() {
+            out.reward[r] = v.reward.get(p).copied().unwrap_or(0.0);
+            out.cost[r] = v.cost.get(p).copied().unwrap_or(0.0);
+        }
+        for p in 0..n.min(2) {
+            e.returns[p] += v.reward[p] as f64;
+            e.costs[p] += v.cost[p] as f64;
+        }
+        events::push_game_events(&e.game, &mut out.events);
+        if v.terminated || truncated {
+            e.over = true;
+            e.winner = if v.terminated { v.winner } else { -1 };
+            out.events.push(Event {
+                kind: event_kind::GAME_OVER,
+                player: e.winner,
+                unit: -1,
+                x: -1,
+                y: -1,
+                value: 0.0,
+            });
+        }
+        out.set_terminated(v.terminated);
+        out.set_truncated(truncated);
+        self.observe(env, out);
+        Ok(())
+    }
+
+    fn info(&self) -> serde_json::Value {
+        let envs: Vec<serde_json::Value> = self
+            .envs
+            .iter()
+            .map(|e| {
+                let players: Vec<serde_json::Value> = e
+                    .game
+                    .players()
+                    .iter()
+                    .map(|p| {
+                        serde_json::json!({
+                            "gold": p.gold, "lumber": p.lumber, "stone": p.stone,
+                            "food": p.food, "food_used": p.food_used,
+                            "units": p.units.len(), "defeated": p.defeated,
+                            "score": p.score(), "gathered": p.stats.gathered,
+                            "damage_done": p.stats.damage_done,
+                            "units_lost": p.stats.units_lost,
+                            "lava_touches": p.stats.lava_touches,
+                        })
+                    })
+                    .collect();
+                serde_json::json!({
+                    "episodes": e.episodes, "steps": e.steps, "ticks": e.game.ticks(),
+                    "over": e.over, "winner": e.winner,
+                    "return": e.returns, "cost": e.costs, "players": players,
+                })
+            })
+            .collect();
+        let s = &self.settings;
+        serde_json::json!({
+            "scenario": s.rules.kind.name(),
+            "map": s.map.name,
+            "frame_skip": s.frame_skip,
+            "max_steps": s.max_steps,
+            "optimal_route": s.rules.optimal_route,
+            "envs": envs,
+        })
+    }
+
+    fn render(&self, env: usize, rgb: &mut [u8]) -> Result<(), BridgeError> {
+        let g = &self.envs[env].game;
+        let want = (g.width() * g.height()) as usize * TILE_PIXELS * TILE_PIXELS * 3;
+        if rgb.len() != want {
+            return Err(BridgeError(format!(
+                "render: buffer has {} bytes, the frame needs {want}",
+                rgb.len()
+            )));
+        }
+        observation::render(g, rgb);
+        Ok(())
+    }
+}

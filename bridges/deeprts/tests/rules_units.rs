@@ -1,0 +1,263 @@
+//! Engine rules as data (games.md §1.2–§1.4), units: walking, blocked moves, diagonals, combat
+//! and retaliation, chasing, lava, selection, defeat. A small map, actions and ticks, and the
+//! expected state afterwards.
+
+mod common;
+
+use common::*;
+use deeprts::engine::{Action, GameEvent, NONE, UnitKind, UnitState};
+
+#[test]
+fn a_move_takes_tick_modifier_ticks_per_grass_tile() {
+    let mut g = game(&OPEN, 1, |_| {});
+    let p = first(&g, 0, UnitKind::Peasant);
+    assert_eq!(at(&g, p), (2, 2));
+    assert!(g.do_action(0, Action::MoveRight));
+    assert_eq!(g.unit(p).state, UnitState::Walking);
+    ticks(&mut g, 9);
+    assert_eq!(at(&g, p), (2, 2), "still walking after 9 of 10 ticks");
+    ticks(&mut g, 1);
+    assert_eq!(at(&g, p), (3, 2));
+    assert_eq!(g.unit(p).state, UnitState::Idle);
+    // Re-issuing the same move every tick does not restart the walk.
+    for _ in 0..10 {
+        g.do_action(0, Action::MoveRight);
+        g.update();
+    }
+    assert_eq!(at(&g, p), (4, 2));
+}
+
+#[test]
+fn desert_and_lava_are_left_in_half_the_time() {
+    let mut g = game(&["#####", "#Pdd#", "#####"], 1, |c| {
+        c.tile_damage_modifier = 0.0
+    });
+    let p = first(&g, 0, UnitKind::Peasant);
+    g.do_action(0, Action::MoveRight);
+    ticks(&mut g, 10);
+    assert_eq!(
+        at(&g, p),
+        (2, 1),
+        "the spawn tile walks like grass: 10 ticks"
+    );
+    g.do_action(0, Action::MoveRight);
+    ticks(&mut g, 4);
+    assert_eq!(at(&g, p), (2, 1));
+    ticks(&mut g, 1);
+    assert_eq!(at(&g, p), (3, 1), "desert: 5 ticks");
+}
+
+#[test]
+fn diagonal_moves_go_where_they_say_and_the_swap_is_a_compat_option() {
+    for (swapped, up_right, down_left) in [(false, (3, 1), (1, 3)), (true, (1, 3), (3, 1))] {
+        let mut g = game(&["#####", "#...#", "#.P.#", "#...#", "#####"], 1, |c| {
+            c.compat_swapped_diagonals = swapped
+        });
+        let p = first(&g, 0, UnitKind::Peasant);
+        g.do_action(0, Action::MoveUpRight);
+        ticks(&mut g, 10);
+        assert_eq!(at(&g, p), up_right, "MoveUpRight, swapped = {swapped}");
+        let mut g = game(&["#####", "#...#", "#.P.#", "#...#", "#####"], 1, |c| {
+            c.compat_swapped_diagonals = swapped
+        });
+        g.do_action(0, Action::MoveDownLeft);
+        ticks(&mut g, 10);
+        assert_eq!(at(&g, first(&g, 0, UnitKind::Peasant)), down_left);
+    }
+}
+
+#[test]
+fn moves_into_walls_and_off_the_map_are_illegal_no_ops() {
+    let mut g = game(&["P.", ".."], 1, |_| {});
+    let p = first(&g, 0, UnitKind::Peasant);
+    for a in [
+        Action::MoveLeft,
+        Action::MoveUp,
+        Action::MoveUpLeft,
+        Action::MoveUpRight,
+    ] {
+        assert!(!g.is_legal(0, a), "{a:?} leaves the map");
+        assert!(!g.do_action(0, a));
+    }
+    assert!(g.is_legal(0, Action::MoveDownRight));
+    let mut w = game(&["#P#", "###"], 1, |_| {});
+    assert!(!w.do_action(0, Action::MoveLeft));
+    assert!(!w.do_action(0, Action::MoveDown));
+    assert_eq!(
+        w.unit(first(&w, 0, UnitKind::Peasant)).state,
+        UnitState::Idle
+    );
+    assert_eq!(at(&g, p), (0, 0));
+}
+
+#[test]
+fn combat_hits_every_tick_modifier_and_an_idle_victim_retaliates() {
+    let mut g = game(&["######", "#PP..#", "######"], 2, |_| {});
+    let (a, b) = (
+        first(&g, 0, UnitKind::Peasant),
+        first(&g, 1, UnitKind::Peasant),
+    );
+    assert!(g.is_legal(0, Action::Attack));
+    assert!(g.do_action(0, Action::Attack));
+    g.update();
+    assert!(g.unit(b).hp < 30, "the first hit lands at once");
+    assert!(
+        g.unit(a).hp < 30,
+        "the idle victim struck back in the same tick"
+    );
+    assert_eq!(g.unit(b).state, UnitState::Combat);
+    assert_eq!(g.unit(b).combat_target(), Some(a));
+    let s = (g.player(0).stats, g.player(1).stats);
+    assert_eq!(s.0.damage_done, s.1.damage_taken);
+    assert_eq!(s.1.damage_done, s.0.damage_taken);
+    let hp = (g.unit(a).hp, g.unit(b).hp);
+    ticks(&mut g, 9);
+    assert_eq!(
+        (g.unit(a).hp, g.unit(b).hp),
+        hp,
+        "no hit before the interval"
+    );
+    let mut hits = Vec::new();
+    while !g.is_terminal() {
+        g.clear_events();
+        g.update();
+        for e in g.events().as_slice() {
+            if let GameEvent::Damage { amount, .. } = e {
+                hits.push(*amount);
+            }
+        }
+        assert!(g.ticks() < 200, "someone dies");
+    }
+    // Peasant on peasant: base 4..=11, x = base + 2, damage in [x, 1.5x].
+    assert!(hits.iter().all(|&d| (6..=19).contains(&d)), "{hits:?}");
+    let winner = g.winner().expect("one survivor");
+    let loser = 1 - winner;
+    assert!(g.player(loser).defeated);
+    assert_eq!(g.player(loser).units.len(), 0);
+    assert_eq!(g.player(loser).stats.units_lost, 1);
+    let survivor = g.player(winner).units[0];
+    assert_eq!(g.unit(survivor).state, UnitState::Idle);
+}
+
+#[test]
+fn a_footman_chases_a_fleeing_target() {
+    // Spawn tiles stay blocked (§1.5), so the room is three rows high.
+    let rows = [
+        "##########",
+        "#P.......#",
+        "#........#",
+        "#.....P..#",
+        "##########",
+    ];
+    let mut g = game(&rows, 2, |_| {});
+    let f = g.spawn_unit(0, UnitKind::Footman, 5, 3).unwrap();
+    let victim = first(&g, 1, UnitKind::Peasant);
+    select(&mut g, 0, f);
+    assert!(g.do_action(0, Action::Attack));
+    g.update();
+    assert_eq!(g.unit(f).combat_target(), Some(victim));
+    let mut chased = false;
+    for _ in 0..200 {
+        // The victim keeps running right, so it never stands idle to strike back.
+        g.do_action(1, Action::MoveRight);
+        g.update();
+        chased |= g.unit(f).placed && g.unit(f).x > 5;
+        if g.is_terminal() {
+            break;
+        }
+    }
+    assert!(chased, "the footman walked after its target");
+    assert!(g.is_terminal(), "and killed it");
+    assert_eq!(g.winner(), Some(0));
+}
+
+#[test]
+fn lava_burns_every_tick_and_the_maze_modifier_kills_at_once() {
+    let rows = ["#####", "#Px.#", "#####"];
+    let mut g = game(&rows, 1, |_| {});
+    let p = first(&g, 0, UnitKind::Peasant);
+    g.do_action(0, Action::MoveRight);
+    ticks(&mut g, 10);
+    assert_eq!(at(&g, p), (2, 1));
+    assert_eq!(g.unit(p).hp, 29, "one damage on the arrival tick");
+    assert_eq!(g.player(0).stats.lava_touches, 1);
+    ticks(&mut g, 4);
+    assert_eq!(g.unit(p).hp, 25);
+
+    let mut g = game(&rows, 1, |c| c.tile_damage_modifier = 100.0);
+    g.do_action(0, Action::MoveRight);
+    ticks(&mut g, 10);
+    let kinds: Vec<_> = g.events().as_slice().to_vec();
+    assert!(
+        kinds
+            .iter()
+            .any(|e| matches!(e, GameEvent::HazardTouched { x: 2, y: 1, .. }))
+    );
+    assert!(kinds.iter().any(|e| matches!(
+        e,
+        GameEvent::UnitDied {
+            kind: UnitKind::Peasant,
+            ..
+        }
+    )));
+    assert!(g.player(0).defeated);
+    assert!(g.is_terminal());
+    assert_eq!(g.winner(), None, "a lone player's defeat has no winner");
+}
+
+#[test]
+fn next_and_previous_cycle_through_every_unit_buildings_included() {
+    let mut g = game(&OPEN, 1, |c| c.instant_town_hall = true);
+    ticks(&mut g, 1);
+    let units = g.player(0).units.clone();
+    assert_eq!(units.len(), 2);
+    assert_eq!(g.player(0).selected, units[1]);
+    g.do_action(0, Action::NextUnit);
+    assert_eq!(g.player(0).selected, units[0], "wraps forward");
+    g.do_action(0, Action::PreviousUnit);
+    assert_eq!(
+        g.player(0).selected,
+        units[1],
+        "wraps backward (the original indexes -1)"
+    );
+    // With nothing selected, Next takes the first unit and Previous the last.
+    g.player_mut(0).selected = NONE;
+    assert!(
+        !g.is_legal(0, Action::MoveLeft),
+        "unit actions need a selection"
+    );
+    g.do_action(0, Action::NextUnit);
+    assert_eq!(g.player(0).selected, units[0]);
+    g.player_mut(0).selected = NONE;
+    g.do_action(0, Action::PreviousUnit);
+    assert_eq!(g.player(0).selected, units[1]);
+    let one = game(&OPEN, 1, |_| {});
+    assert!(
+        !one.is_legal(0, Action::NextUnit),
+        "one unit, already selected"
+    );
+    assert!(one.is_legal(0, Action::NoAction));
+}
+
+#[test]
+fn the_defeat_rule_counts_halls_with_gold_barracks_with_gold_and_mobile_units() {
+    let mut g = game(&OPEN, 1, |c| {
+        c.instant_town_hall = true;
+        c.start_gold = 400;
+    });
+    ticks(&mut g, 1);
+    let p = first(&g, 0, UnitKind::Peasant);
+    g.set_hp(p, 0);
+    ticks(&mut g, 1);
+    assert!(
+        !g.player(0).defeated,
+        "a Town Hall and 400 gold keep the player in"
+    );
+    g.player_mut(0).gold = 399;
+    ticks(&mut g, 1);
+    assert!(g.player(0).defeated);
+    assert!(g.is_terminal());
+    let before = g.ticks();
+    ticks(&mut g, 5);
+    assert_eq!(g.ticks(), before, "a terminal game does not tick");
+}

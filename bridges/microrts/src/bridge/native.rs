@@ -1,0 +1,130 @@
+//! Native mode's side of the bridge: every non-external slot's orders for a cycle (GridNet
+//! decode or a built-in bot), issuing both players' orders, one engine cycle, and its events,
+//! costs, rewards and trace line.
+
+use std::io::Write;
+
+use bot_host_sdk::{Driver, EnvOut, Event, event_kind};
+
+use super::{Env, MicroRts};
+use crate::observation;
+use crate::options::CostKind;
+use crate::state::EngineEvent;
+
+impl MicroRts {
+    pub(super) fn write_trace(env: &mut Env) {
+        if let Some(t) = env.trace.as_mut() {
+            env.line.clear();
+            crate::json::write_state(&env.gs, &mut env.line);
+            env.line.push('\n');
+            let _ = t.write_all(env.line.as_bytes());
+        }
+    }
+
+    /// Orders of every non-external slot for this cycle, into `env.orders`.
+    pub(super) fn decide(&mut self, e: usize, actions: &[i32]) {
+        let per_row = self.spec.action.len();
+        let mut row = 0;
+        for slot in 0..self.drivers.len() {
+            let player = self.player_of(&self.envs[e], slot);
+            let env = &mut self.envs[e];
+            match &self.drivers[slot] {
+                Driver::Host => {
+                    let a = &actions[row * per_row..(row + 1) * per_row];
+                    row += 1;
+                    let pa = &mut env.orders[slot];
+                    if env.gs.width as usize * env.gs.height as usize == self.spec.action.cells {
+                        observation::decode(&env.gs, player, a, pa);
+                    } else {
+                        pa.clear();
+                        env.gs.fill_with_nones(pa, player, 1);
+                    }
+                }
+                Driver::Bridge(_) => {
+                    if let Some(bot) = env.bots[slot].as_mut() {
+                        bot.act(&env.gs, player, &mut env.orders[slot]);
+                    }
+                }
+                Driver::External => env.orders[slot].clear(),
+            }
+        }
+    }
+
+    pub(super) fn native_step(&mut self, e: usize, actions: &[i32], out: &mut EnvOut<'_>) {
+        self.decide(e, actions);
+        let slots = &self.host_slots;
+        let cost_kind = self.opts.cost;
+        let max_cycles = self.opts.max_cycles;
+        let env = &mut self.envs[e];
+        for p in 0..2 {
+            let pa = std::mem::take(&mut env.orders[p]);
+            env.gs.issue_safe(&pa);
+            env.orders[p] = pa;
+        }
+        let over = env.gs.cycle();
+        for ev in &env.gs.events {
+            let (kind, player, unit, value) = match *ev {
+                EngineEvent::Created { player, type_id } => {
+                    let k = if type_id == crate::units::BASE || type_id == crate::units::BARRACKS {
+                        event_kind::BUILDING_DONE
+                    } else {
+                        event_kind::UNIT_CREATED
+                    };
+                    (k, player, type_id as i32, 1.0)
+                }
+                EngineEvent::Died { player, type_id } => {
+                    (event_kind::UNIT_DIED, player, type_id as i32, 1.0)
+                }
+                EngineEvent::Damage { victim, amount, .. } => {
+                    (event_kind::DAMAGE, victim, -1, amount as f32)
+                }
+                EngineEvent::Gathered { player, amount } => {
+                    (event_kind::RESOURCE_GATHERED, player, -1, amount as f32)
+                }
+            };
+            out.events.push(Event {
+                kind,
+                player,
+                unit,
+                x: -1,
+                y: -1,
+                value,
+            });
+            for (row, &slot) in slots.iter().enumerate() {
+                let mine = player == slot as i32;
+                let c = match (cost_kind, ev) {
+                    (CostKind::UnitLost, EngineEvent::Died { .. }) if mine => 1.0,
+                    (CostKind::HpLost, EngineEvent::Damage { .. }) if mine => value,
+                    _ => 0.0,
+                };
+                *out.slot(row).cost += c;
+            }
+        }
+        let timeout = env.gs.time >= max_cycles;
+        if over || timeout {
+            let w = env.gs.winner();
+            env.done = true;
+            out.set_terminated(true);
+            out.events.push(Event {
+                kind: event_kind::GAME_OVER,
+                player: w,
+                unit: -1,
+                x: -1,
+                y: -1,
+                value: 0.0,
+            });
+            for (row, &slot) in slots.iter().enumerate() {
+                *out.slot(row).reward = match w {
+                    -1 => 0.0,
+                    w if w == slot as i32 => 1.0,
+                    _ => -1.0,
+                };
+            }
+            if let Some(t) = env.trace.as_mut() {
+                let _ = t.flush();
+            }
+        } else {
+            Self::write_trace(env);
+        }
+    }
+}

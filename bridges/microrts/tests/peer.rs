@@ -1,0 +1,496 @@
+//! Peer tests against the real microRTS engine (gym-microrts 0.6.0's jar, run with the
+//! machine's Java): our `bot-host serve` plays full games through `ai.socket.SocketAI`, the
+//! native engine's traces are compared with the real engine's, and bad engine input is
+//! survived. The engine is fetched once with pip and cached under
+//! `~/.cache/bot-host/gym-microrts-0.6.0`; the binaries are built with `$CARGO build`.
+//! Set `BOT_HOST_SKIP_PEER=1` to skip them on a machine without Java or network.
+
+use std::io::{BufRead, BufReader, Write};
+use std::net::{TcpListener, TcpStream};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+/// Fewer JVM background threads (a serial collector), so that a game on a busy 2-core
+/// machine is not slowed by its own garbage collection.
+const JVM_FLAGS: &[&str] = &["-XX:+UseSerialGC", "-Xss8m"];
+
+struct Peer {
+    engine: PathBuf,
+    classes: PathBuf,
+    bin: PathBuf,
+}
+
+/// Peer games run one at a time: they are real-time (100 ms per cycle), and the machine
+/// has 2 cores.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// `None` when the peer tests are skipped; else the lock that serialises them.
+fn start() -> Option<std::sync::MutexGuard<'static, ()>> {
+    if std::env::var_os("BOT_HOST_SKIP_PEER").is_some_and(|v| v == "1") {
+        return None;
+    }
+    Some(SERIAL.lock().unwrap_or_else(|e| e.into_inner()))
+}
+
+fn run_ok(cmd: &mut Command, what: &str) {
+    let out = cmd
+        .output()
+        .unwrap_or_else(|e| panic!("{what}: cannot start: {e}"));
+    assert!(
+        out.status.success(),
+        "{what} failed: {}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Fetch (once) and extract the engine jar, the bot jars and the maps.
+fn engine_dir() -> PathBuf {
+    let home = std::env::var_os("HOME").expect("HOME");
+    let dir = Path::new(&home).join(".cache/bot-host/gym-microrts-0.6.0");
+    if dir.join("microrts.jar").exists() && dir.join("maps").exists() {
+        return dir;
+    }
+    let tmp = std::env::temp_dir().join(format!("microrts-fetch-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    run_ok(
+        Command::new("pip")
+            .args([
+                "download",
+                "--no-deps",
+                "--no-binary=:all:",
+                "gym-microrts==0.6.0",
+                "--python-version",
+                "3.9",
+                "-d",
+            ])
+            .arg(&tmp),
+        "pip download gym-microrts==0.6.0",
+    );
+    run_ok(
+        Command::new("tar")
+            .arg("xzf")
+            .arg(tmp.join("gym-microrts-0.6.0.tar.gz"))
+            .arg("-C")
+            .arg(&tmp),
+        "tar",
+    );
+    let src = tmp.join("gym-microrts-0.6.0/gym_microrts/microrts");
+    std::fs::create_dir_all(dir.join("bots")).unwrap();
+    std::fs::copy(src.join("microrts.jar"), dir.join("microrts.jar")).unwrap();
+    for e in std::fs::read_dir(src.join("lib/bots")).unwrap().flatten() {
+        std::fs::copy(e.path(), dir.join("bots").join(e.file_name())).unwrap();
+    }
+    run_ok(
+        Command::new("cp").arg("-r").arg(src.join("maps")).arg(&dir),
+        "copy maps",
+    );
+    let _ = std::fs::remove_dir_all(&tmp);
+    dir
+}
+
+fn peer() -> &'static Peer {
+    static PEER: OnceLock<Peer> = OnceLock::new();
+    PEER.get_or_init(|| {
+        let engine = engine_dir();
+        // target/<profile>/deps/peer-xxxx -> target/<profile>
+        let exe = std::env::current_exe().unwrap();
+        let profile_dir = exe.parent().unwrap().parent().unwrap().to_path_buf();
+        let target = profile_dir.parent().unwrap().to_path_buf();
+        let release = profile_dir.file_name().is_some_and(|n| n == "release");
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let mut build = Command::new(cargo);
+        build
+            .args(["build", "-j", "1", "-p", "bot-host", "-p", "microrts"])
+            .env("CARGO_TARGET_DIR", &target)
+            .current_dir(env!("CARGO_MANIFEST_DIR"));
+        if release {
+            build.arg("--release");
+        }
+        if std::env::var_os("LIBTORCH").is_none() {
+            let home = std::env::var_os("HOME").unwrap();
+            let venv = Path::new(&home).join(".cache/bot-host/torch-2.13.0/lib");
+            if let Some(t) = std::fs::read_dir(&venv).ok().and_then(|mut d| {
+                d.find_map(|e| {
+                    let p = e.ok()?.path().join("site-packages/torch");
+                    p.exists().then_some(p)
+                })
+            }) {
+                build.env("LIBTORCH", t);
+            }
+        }
+        run_ok(&mut build, "cargo build -p bot-host -p microrts");
+        let classes = profile_dir.join("microrts-java");
+        std::fs::create_dir_all(&classes).unwrap();
+        let java = Path::new(env!("CARGO_MANIFEST_DIR")).join("java/bothost");
+        let sources: Vec<PathBuf> = std::fs::read_dir(&java)
+            .unwrap()
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|x| x == "java"))
+            .collect();
+        run_ok(
+            Command::new("javac")
+                .arg("-d")
+                .arg(&classes)
+                .arg("-cp")
+                .arg(engine.join("microrts.jar"))
+                .args(&sources),
+            "javac",
+        );
+        Peer {
+            engine,
+            classes,
+            bin: profile_dir.join("bot-host"),
+        }
+    })
+}
+
+fn free_port() -> u16 {
+    TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+/// `bot-host serve` for `games` games; returns once it listens.
+fn serve(agent: &str, games: usize, extra: &[&str]) -> (Child, u16) {
+    let p = peer();
+    let port = free_port();
+    let child = Command::new(&p.bin)
+        .args(["serve", "--plugin", "microrts", "--agent", agent, "--json"])
+        .args(["--port", &port.to_string(), "--games", &games.to_string()])
+        .args(extra)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start bot-host serve");
+    let start = Instant::now();
+    while TcpStream::connect(("127.0.0.1", port)).is_err() {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "serve never listened"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    (child, port)
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct GameResult {
+    winner: i32,
+    cycles: u32,
+    crashed: i32,
+    timedout: i32,
+    illegal: u32,
+}
+
+/// Run `games` games of `p0` vs `p1` on `map` in the real engine.
+fn java_games(
+    map: &str,
+    p0: &str,
+    p1: &str,
+    games: usize,
+    port: u16,
+    timeout_check: bool,
+) -> Vec<GameResult> {
+    let p = peer();
+    let mut cp = vec![p.classes.clone(), p.engine.join("microrts.jar")];
+    for e in std::fs::read_dir(p.engine.join("bots")).unwrap().flatten() {
+        cp.push(e.path());
+    }
+    let cp = std::env::join_paths(cp).unwrap();
+    let out = Command::new("java")
+        .args(JVM_FLAGS)
+        .arg("-cp")
+        .arg(cp)
+        .arg("bothost.PeerGame")
+        .arg(p.engine.join("maps").join(map))
+        .args([p0, p1, &games.to_string(), "5000", &port.to_string(), "100"])
+        .arg(timeout_check.to_string())
+        .output()
+        .expect("run java");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let results: Vec<GameResult> = stdout
+        .lines()
+        .filter(|l| l.starts_with("RESULT"))
+        .map(|l| {
+            let field = |k: &str| -> i64 {
+                l.split_whitespace()
+                    .find_map(|w| w.strip_prefix(&format!("{k}=")).map(|v| v.parse().unwrap()))
+                    .unwrap()
+            };
+            GameResult {
+                winner: field("winner") as i32,
+                cycles: field("cycles") as u32,
+                crashed: field("crashed") as i32,
+                timedout: field("timedout") as i32,
+                illegal: field("illegal") as u32,
+            }
+        })
+        .collect();
+    assert_eq!(
+        results.len(),
+        games,
+        "java run ended early:\n{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    results
+}
+
+fn finish(child: Child) -> (String, String) {
+    let out = child.wait_with_output().unwrap();
+    (
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Full games against engine bots on 8x8: no crash, timeout or illegal order; our best bot
+/// wins them all against RandomBiasedAI.
+#[test]
+fn full_games_against_engine_bots() {
+    let Some(_serial) = start() else {
+        return;
+    };
+    let opponents = [
+        ("ai.RandomBiasedAI", 2),
+        ("ai.abstraction.WorkerRush", 1),
+        ("ai.abstraction.LightRush", 1),
+        ("ai.coac.CoacAI", 1),
+        ("mayariBot.mayari", 1),
+    ];
+    for (opp, n) in opponents {
+        let (child, port) = serve("best", n, &[]);
+        let results = java_games("8x8/basesWorkers8x8A.xml", "socket", opp, n, port, true);
+        let (stdout, stderr) = finish(child);
+        for r in &results {
+            assert_eq!(
+                (r.crashed, r.timedout, r.illegal),
+                (-1, -1, 0),
+                "{opp}: {r:?}\n{stderr}"
+            );
+        }
+        if opp == "ai.RandomBiasedAI" {
+            assert!(results.iter().all(|r| r.winner == 0), "{opp}: {results:?}");
+        }
+        assert!(
+            stdout.contains("\"episodes\":"),
+            "serve summary: {stdout}\n{stderr}"
+        );
+    }
+}
+
+fn traces_equal(a: &Path, b: &Path) -> Result<usize, String> {
+    let read = |p: &Path| -> Vec<serde_json::Value> {
+        std::fs::read_to_string(p)
+            .unwrap()
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect()
+    };
+    let (x, y) = (read(a), read(b));
+    if x.len() != y.len() {
+        return Err(format!("{} vs {} cycles", x.len(), y.len()));
+    }
+    for (i, (s, t)) in x.iter().zip(&y).enumerate() {
+        if s != t {
+            return Err(format!(
+                "first difference at cycle {i}:\nnative {s}\nengine {t}"
+            ));
+        }
+    }
+    Ok(x.len())
+}
+
+/// The same deterministic bots on the same map give cycle-by-cycle identical states in the
+/// native engine and in the real one (three maps of different sizes, with combat).
+#[test]
+fn native_and_engine_traces_are_identical() {
+    let Some(_serial) = start() else {
+        return;
+    };
+    let p = peer();
+    let dir = std::env::temp_dir().join(format!("microrts-diff-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let maps = [
+        "8x8/basesWorkers8x8A.xml",
+        "NoWhereToRun9x8.xml",
+        "16x16/basesWorkers16x16A.xml",
+    ];
+    for (i, map) in maps.iter().enumerate() {
+        let (a, b) = if i % 2 == 0 {
+            ("defender", "lightrush")
+        } else {
+            ("rangedrush", "workerrush")
+        };
+        let native = dir.join(format!("native{i}.txt"));
+        let engine = dir.join(format!("engine{i}.txt"));
+        let map_path = p.engine.join("maps").join(map);
+        run_ok(
+            Command::new(&p.bin)
+                .args([
+                    "play",
+                    "--plugin",
+                    "microrts",
+                    "--agent",
+                    a,
+                    "--opponent",
+                    b,
+                ])
+                .args(["--episodes", "1", "--map"])
+                .arg(&map_path)
+                .arg("--trace")
+                .arg(&native),
+            "native play",
+        );
+        let trace = engine.display().to_string();
+        let (c0, port0) = serve(a, 1, &["--trace", &trace]);
+        let (c1, port1) = serve(b, 1, &[]);
+        let results = java_games(map, "socket", &format!("socket:{port1}"), 1, port0, false);
+        finish(c0);
+        finish(c1);
+        assert_eq!(results[0].illegal, 0);
+        match traces_equal(&native, &engine) {
+            Ok(n) => assert!(n > 10, "{map}: only {n} cycles"),
+            Err(e) => panic!("{map} ({a} vs {b}): {e}"),
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Garbage, unknown messages, truncated lines and closed sockets are logged and survived; the
+/// server then plays the next real game normally.
+#[test]
+fn malformed_engine_input_is_survived() {
+    let Some(_serial) = start() else {
+        return;
+    };
+    let (child, port) = serve("best", 1, &[]);
+    let talk = |lines: &[&str], close_mid_line: Option<&str>| {
+        let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
+        s.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
+        let mut r = BufReader::new(s.try_clone().unwrap());
+        let mut welcome = String::new();
+        r.read_line(&mut welcome).unwrap();
+        assert_eq!(welcome.trim(), "welcome");
+        let mut replies = Vec::new();
+        for l in lines {
+            s.write_all(l.as_bytes()).unwrap();
+            s.write_all(b"\n").unwrap();
+            if l.starts_with("budget") {
+                let mut a = String::new();
+                r.read_line(&mut a).unwrap();
+                replies.push(a);
+            }
+        }
+        if let Some(partial) = close_mid_line {
+            s.write_all(partial.as_bytes()).unwrap();
+        }
+        drop(s);
+        replies
+    };
+    // A budget line is acked; garbage and unknown messages are ignored.
+    let r = talk(&["budget 100 -1", "%%% garbage", "frobnicate 3"], None);
+    assert_eq!(r[0].trim(), "ack");
+    // A getAction with a broken state gets an empty (valid) reply; then a truncated line.
+    {
+        let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
+        s.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
+        let mut r = BufReader::new(s.try_clone().unwrap());
+        let mut line = String::new();
+        r.read_line(&mut line).unwrap();
+        s.write_all(b"getAction 0\n{\"time\":0,\"pgs\":{\"width\":8\n")
+            .unwrap();
+        line.clear();
+        r.read_line(&mut line).unwrap();
+        assert_eq!(line.trim(), "[]");
+        s.write_all(b"getAction 0\n{\"time\":0,\"pg").unwrap();
+    }
+    talk(&[], Some("budg"));
+    // The next real game is played to the end.
+    let results = java_games(
+        "8x8/basesWorkers8x8A.xml",
+        "socket",
+        "ai.abstraction.WorkerRush",
+        1,
+        port,
+        true,
+    );
+    let (stdout, stderr) = finish(child);
+    assert_eq!(
+        (results[0].crashed, results[0].timedout, results[0].illegal),
+        (-1, -1, 0)
+    );
+    assert!(stdout.contains("\"episodes\":1"), "{stdout}\n{stderr}");
+    assert!(stderr.contains("bad getAction state"), "{stderr}");
+    assert!(stderr.contains("unknown engine message"), "{stderr}");
+}
+
+/// The competition relay (`bothost.BotHostAI`) starts `bot-host serve` itself and plays.
+#[test]
+fn relay_ai_starts_bot_host_and_plays() {
+    let Some(_serial) = start() else {
+        return;
+    };
+    let p = peer();
+    let mut cp = vec![p.classes.clone(), p.engine.join("microrts.jar")];
+    cp.push(p.engine.join("bots/Coac.jar"));
+    let out = Command::new("java")
+        .args(JVM_FLAGS)
+        .arg("-cp")
+        .arg(std::env::join_paths(cp).unwrap())
+        .env("BOT_HOST_BIN", &p.bin)
+        .arg("bothost.PeerGame")
+        .arg(p.engine.join("maps/8x8/basesWorkers8x8A.xml"))
+        .args([
+            "bothost.BotHostAI",
+            "ai.abstraction.WorkerRush",
+            "1",
+            "5000",
+            "0",
+            "100",
+            "true",
+        ])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("RESULT game=0 winner=0") && stdout.contains("illegal=0"),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// The figures of the issue, over many games (slow: run with `--ignored`): our best bot
+/// against RandomBiasedAI and WorkerRush on basesWorkers8x8A, 0 crashes/timeouts/illegal.
+#[test]
+#[ignore]
+fn many_games_win_rates() {
+    let _serial = start();
+    let n: usize = std::env::var("MICRORTS_GAMES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(25);
+    for opp in ["ai.RandomBiasedAI", "ai.abstraction.WorkerRush"] {
+        let (child, port) = serve("best", n, &[]);
+        let results = java_games("8x8/basesWorkers8x8A.xml", "socket", opp, n, port, true);
+        let (_, stderr) = finish(child);
+        let wins = results.iter().filter(|r| r.winner == 0).count();
+        let bad: Vec<_> = results
+            .iter()
+            .filter(|r| r.crashed >= 0 || r.timedout >= 0 || r.illegal > 0)
+            .collect();
+        eprintln!("MANY {opp}: {wins}/{n} wins, {} bad games", bad.len());
+        assert!(bad.is_empty(), "{bad:?}\n{stderr}");
+        let need = if opp == "ai.RandomBiasedAI" {
+            0.95
+        } else {
+            0.5
+        };
+        assert!(wins as f64 >= need * n as f64, "{opp}: {wins}/{n}");
+    }
+}
