@@ -18,6 +18,9 @@ fn main() {
                 .or_else(|| std::fs::read_to_string(r.join("build-version")).ok())
         })
         .unwrap_or_else(|| "unknown".to_owned());
-    println!("cargo:rustc-env=BOT_HOST_LIBTORCH_VERSION={}", version.trim());
+    println!(
+        "cargo:rustc-env=BOT_HOST_LIBTORCH_VERSION={}",
+        version.trim()
+    );
     println!("cargo:rustc-env=BOT_HOST_LIBTORCH_LIB={lib}");
 }
