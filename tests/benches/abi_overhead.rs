@@ -7,38 +7,17 @@
 //! `cargo build --release -p linewars`). Both paths run in one process, side by side.
 
 use std::hint::black_box;
-use std::path::PathBuf;
 
 use bot_host::plugin::{Plugin, Pool};
-use bot_host_policy::random::sample_legal;
 use bot_host_sdk::{DirectPool, Rng, rng::mix_seed};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use linewars::LineWars;
 
+mod support;
+use support::{choose, linewars_plugin};
+
 const CONFIG: &str = r#"{"players":["host","host"]}"#;
 const STEPS: usize = 64;
-
-fn plugin_path() -> PathBuf {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"));
-    target.join("release").join("liblinewars.so")
-}
-
-/// Pick random legal actions for every row from the current mask.
-fn choose(mask: &[u8], nvec: &[u32], rows: usize, rng: &mut Rng, actions: &mut [i32]) {
-    let m = mask.len() / rows;
-    let a = actions.len() / rows;
-    for r in 0..rows {
-        sample_legal(
-            nvec,
-            &mask[r * m..(r + 1) * m],
-            rng,
-            &mut actions[r * a..(r + 1) * a],
-        );
-    }
-}
 
 fn done_ids(terminated: &[u8], truncated: &[u8], out: &mut Vec<u32>) {
     out.clear();
@@ -49,7 +28,7 @@ fn done_ids(terminated: &[u8], truncated: &[u8], out: &mut Vec<u32>) {
 }
 
 fn bench(c: &mut Criterion) {
-    let path = plugin_path();
+    let path = linewars_plugin();
     let plugin = Plugin::load(&path)
         .unwrap_or_else(|e| panic!("{e}\nbuild it first: cargo build --release -p linewars"));
     let config: serde_json::Value = serde_json::from_str(CONFIG).unwrap();

@@ -5,36 +5,16 @@
 //! `cargo build --release -p linewars && cargo bench -p bot-host-tests --bench abi_ratio`
 //! (`-- ROUNDS STEPS` to change the default 31 rounds of 200 steps).
 
-use std::path::PathBuf;
 use std::time::Instant;
 
 use bot_host::plugin::{Plugin, Pool};
-use bot_host_policy::random::sample_legal;
 use bot_host_sdk::{DirectPool, Rng, rng::mix_seed};
 use linewars::LineWars;
 
+mod support;
+use support::{choose, linewars_plugin};
+
 const CONFIG: &str = r#"{"players":["host","host"],"auto_reset":true}"#;
-
-fn plugin_path() -> PathBuf {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"));
-    target.join("release").join("liblinewars.so")
-}
-
-fn choose(mask: &[u8], nvec: &[u32], rows: usize, rng: &mut Rng, actions: &mut [i32]) {
-    let m = mask.len() / rows;
-    let a = actions.len() / rows;
-    for r in 0..rows {
-        sample_legal(
-            nvec,
-            &mask[r * m..(r + 1) * m],
-            rng,
-            &mut actions[r * a..(r + 1) * a],
-        );
-    }
-}
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -48,7 +28,7 @@ fn main() {
         .collect();
     let rounds = args.first().copied().unwrap_or(31);
     let steps = args.get(1).copied().unwrap_or(200);
-    let plugin = Plugin::load(&plugin_path())
+    let plugin = Plugin::load(&linewars_plugin())
         .unwrap_or_else(|e| panic!("{e}\nbuild it first: cargo build --release -p linewars"));
     let config: serde_json::Value = serde_json::from_str(CONFIG).unwrap();
     println!("abi_ratio: {rounds} rounds x {steps} env-step calls, single thread, linewars 30x11");
