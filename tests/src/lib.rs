@@ -50,6 +50,7 @@ const PACKAGES: &[&str] = &[
     "bot-host",
     "linewars",
     "elf",
+    "deeprts",
     "testkit-faulty",
     "testkit-wrong-magic",
     "testkit-wrong-abi",

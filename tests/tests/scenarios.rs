@@ -23,6 +23,9 @@ fn shipped_scenarios_of_built_bridges_validate() {
         ("linewars", "shaped_lives"),
         ("elf", "vs_simple"),
         ("elf", "vs_hitandrun"),
+        ("deeprts", "gold_collect"),
+        ("deeprts", "lava_maze"),
+        ("deeprts", "one_v_one"),
     ] {
         let o = run(&["check", "--scenario", &scenario(bridge, name)]);
         assert!(
@@ -135,5 +138,47 @@ fn a_scenario_for_another_bridge_is_refused() {
         stderr(&o).contains("is for bridge `elf`, not `linewars`"),
         "{}",
         stderr(&o)
+    );
+}
+
+#[test]
+fn the_lava_maze_scenario_costs_a_random_walker_and_runs_with_a_bot_in_the_seat() {
+    let maze = scenario("deeprts", "lava_maze");
+    let o = run(&[
+        "play",
+        "--plugin",
+        "deeprts",
+        "--scenario",
+        &maze,
+        "--agent",
+        "uniform",
+        "--episodes",
+        "10",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        summary(&o)["mean_cost"].as_f64().unwrap() > 0.0,
+        "{}",
+        stdout(&o)
+    );
+    // No host slot at all: the cost hook has no agent row to add to, and that is not an error.
+    let o = run(&[
+        "play",
+        "--plugin",
+        "deeprts",
+        "--scenario",
+        &maze,
+        "--agent",
+        "rules",
+        "--episodes",
+        "2",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        summary(&o)["wins"],
+        2,
+        "the rules bot walks the maze to the gold"
     );
 }

@@ -33,12 +33,11 @@ fn apply(v: &Value, row: &mut [f32], hook: &str) -> Result<(), String> {
         Value::Nil => Ok(()),
         Value::Integer(_) | Value::Number(_) => {
             let x = number(v)?;
-            let Some(first) = row.first_mut() else {
-                return Err(format!(
-                    "`{hook}` returned a number, but the env has no host slot"
-                ));
-            };
-            *first += x as f32;
+            // With no host slot (bots or the outside world play every seat) there is no
+            // agent row to shape: the term is checked, then has nothing to be added to.
+            if let Some(first) = row.first_mut() {
+                *first += x as f32;
+            }
             Ok(())
         }
         Value::Table(t) => {
