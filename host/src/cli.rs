@@ -44,8 +44,67 @@ pub enum Command {
     Check(CheckArgs),
     /// Play episodes of agent against opponent and print a results table.
     Play(PlayArgs),
+    /// Train a learner (ppo, a2c, dqn, rainbow, impala) and write checkpoints and metrics.
+    Train(TrainArgs),
     /// Serve an agent to an outside game engine (microRTS: the TCP server its SocketAI joins).
     Serve(ServeArgs),
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct TrainArgs {
+    #[command(flatten)]
+    pub game: GameArgs,
+
+    /// The algorithm: ppo, a2c, dqn, rainbow or impala.
+    #[arg(long, value_name = "ALGO")]
+    pub agent: String,
+
+    /// Who plays the other slots: a bot of the bridge (e.g. expert), or random/uniform.
+    #[arg(long, value_name = "B")]
+    pub opponent: Option<String>,
+
+    /// Environment steps to train for (in total, over resumes).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub steps: u64,
+
+    /// The run's folder: checkpoints, final.safetensors, metrics.csv, summary.json.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+
+    /// cpu, cuda (cuda:0) or auto (a GPU when there is one).
+    #[arg(long, default_value = "auto", value_name = "DEVICE")]
+    pub device: String,
+
+    #[arg(long, default_value_t = 0, value_name = "N")]
+    pub seed: u64,
+
+    /// Continue from the newest checkpoint in DIR.
+    #[arg(long)]
+    pub resume: bool,
+
+    /// Environments per worker thread.
+    #[arg(long, default_value_t = 8, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=4096))]
+    pub envs: u64,
+
+    /// Worker threads, each with its own pool (default 1).
+    #[arg(long, default_value_t = 1, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=64))]
+    pub threads: u64,
+
+    /// A hyperparameter as KEY=VALUE (repeatable); unknown keys are refused by name.
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_option)]
+    pub hyper: Vec<(String, serde_json::Value)>,
+
+    /// Write a checkpoint every N env steps (0: only at the end).
+    #[arg(long, default_value_t = 100_000, value_name = "N")]
+    pub checkpoint_every: u64,
+
+    /// Add a metrics.csv row every N env steps.
+    #[arg(long, default_value_t = 10_000, value_name = "N")]
+    pub eval_every: u64,
+
+    /// Print one JSON summary line at the end instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Clone, Args)]

@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use anyhow::{Context, bail};
 use bot_host_policy::{Agent, Random, Uniform};
-use bot_host_sdk::PlayerSlot;
+use bot_host_sdk::{EnvSpec, PlayerSlot};
 
 use crate::plugin::{Plugin, Pool};
 
@@ -21,12 +21,14 @@ pub enum SlotAgent {
     Bridge(String),
     /// The outside world (a Java engine, a game client) joins through the bridge.
     External,
+    /// A trained learner: a checkpoint file or a training folder.
+    Checkpoint(String),
 }
 
 impl SlotAgent {
     pub fn name(&self) -> &str {
         match self {
-            SlotAgent::Host(n) | SlotAgent::Bridge(n) => n,
+            SlotAgent::Host(n) | SlotAgent::Bridge(n) | SlotAgent::Checkpoint(n) => n,
             SlotAgent::External => "external",
         }
     }
@@ -55,11 +57,7 @@ pub fn resolve(plugin: &Plugin, name: &str) -> anyhow::Result<SlotAgent> {
         return Ok(SlotAgent::Host(name.to_owned()));
     }
     if std::path::Path::new(name).exists() {
-        bail!(
-            "agent `{name}`: checkpoint agents need a learner, and this build ships none yet \
-             (built-in agents: {})",
-            known(plugin)
-        );
+        return Ok(SlotAgent::Checkpoint(name.to_owned()));
     }
     bail!(
         "unknown agent `{name}` for plugin `{}`; known: {}",
@@ -130,7 +128,7 @@ impl Lineup {
         self.players
             .iter()
             .map(|p| match p {
-                SlotAgent::Host(_) => "host".to_owned(),
+                SlotAgent::Host(_) | SlotAgent::Checkpoint(_) => "host".to_owned(),
                 SlotAgent::Bridge(b) => b.clone(),
                 SlotAgent::External => "external".to_owned(),
             })
@@ -140,22 +138,28 @@ impl Lineup {
     /// The buffer-row index of the agent's slot, when a host agent drives it.
     pub fn agent_host_row(&self) -> Option<usize> {
         match self.players[self.agent_player] {
-            SlotAgent::Host(_) => Some(
+            SlotAgent::Host(_) | SlotAgent::Checkpoint(_) => Some(
                 self.players[..self.agent_player]
                     .iter()
-                    .filter(|p| matches!(p, SlotAgent::Host(_)))
+                    .filter(|p| matches!(p, SlotAgent::Host(_) | SlotAgent::Checkpoint(_)))
                     .count(),
             ),
             SlotAgent::Bridge(_) | SlotAgent::External => None,
         }
     }
 
-    /// Fresh host agents, one per host slot in row order.
-    pub fn make_agents(&self) -> Vec<Box<dyn Agent>> {
+    /// Fresh host agents, one per host slot in row order; checkpoints load onto the default
+    /// device (a GPU when there is one) and are refused if made for another `spec`.
+    pub fn make_agents(&self, spec: &EnvSpec) -> anyhow::Result<Vec<Box<dyn Agent>>> {
+        let device = bot_host_nn::Backend::probe().default_device();
         self.players
             .iter()
             .filter_map(|p| match p {
-                SlotAgent::Host(name) => Some(make_host_agent(name)),
+                SlotAgent::Host(name) => Some(Ok(make_host_agent(name))),
+                SlotAgent::Checkpoint(path) => Some(
+                    bot_host_learners::load_agent(std::path::Path::new(path), spec, device)
+                        .with_context(|| format!("--agent {path}")),
+                ),
                 SlotAgent::Bridge(_) | SlotAgent::External => None,
             })
             .collect()
@@ -163,7 +167,7 @@ impl Lineup {
 }
 
 /// `resolve` admits only names in [`HOST_AGENTS`].
-fn make_host_agent(name: &str) -> Box<dyn Agent> {
+pub fn make_host_agent(name: &str) -> Box<dyn Agent> {
     match name {
         "uniform" => Box::new(Uniform::new()),
         _ => Box::new(Random::new()),

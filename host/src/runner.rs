@@ -149,7 +149,7 @@ fn worker(
     let mut scenario = load_scenario(setup, &pool)?;
     let slots = pool.spec().host_slots();
     let agent_row = setup.lineup.agent_host_row();
-    let mut agents = setup.lineup.make_agents();
+    let mut agents = setup.lineup.make_agents(pool.spec())?;
     let mut running: Vec<Option<Running>> = vec![None; envs];
     let mut results = Vec::new();
     let mut actions = vec![0i32; pool.action_buffer_len()];

@@ -1,8 +1,52 @@
-//! Shared tch (libtorch) plumbing for the learning agents of bot-host: which backend the
-//! process runs on, device selection, thread settings.
+//! Shared tch (libtorch) building blocks for the learning agents of bot-host.
 //!
-//! It owns nothing game-specific and must never know which bridge or game is being played;
-//! later learners build their layers, rollout storage and checkpoints on top of it.
+//! It owns: which backend the process runs on ([`Backend`]); the action layout of an `EnvSpec`
+//! ([`space`]); observation rows and their tensors ([`obs`]); networks derived from the spec, a
+//! conv encoder for planes, an MLP for the vector, global and per-cell (GridNet) heads, dueling,
+//! distributional and noisy Q heads ([`net`], [`noisy`]); masked categorical distributions
+//! ([`dist`]); optimisers whose state can be saved, with gradient-norm clipping ([`optim`]);
+//! target-network updates ([`target`]); GAE, n-step and V-trace returns ([`returns`]); uniform
+//! and prioritised replay with n-step accumulation ([`replay`]); and checkpoints, safetensors
+//! with JSON metadata written atomically and validated on read ([`checkpoint`]).
+//!
+//! It sees only an `EnvSpec` and rows of numbers: it must never know which bridge or game is
+//! being played, and it must never panic on a file or spec from outside (it returns [`NnError`]).
+
+pub mod checkpoint;
+pub mod dist;
+pub mod net;
+pub mod noisy;
+pub mod obs;
+pub mod optim;
+pub mod replay;
+pub mod returns;
+pub mod safetensors;
+pub mod space;
+pub mod target;
+
+pub use checkpoint::{Checkpoint, CheckpointMeta, SpecFingerprint};
+pub use dist::MaskedCategorical;
+pub use net::{ActorCritic, Encoder, NetConfig, QConfig, QNetwork};
+pub use obs::{Obs, ObsRows};
+pub use optim::Optimizer;
+pub use space::ActionSpace;
+
+/// What the building blocks refuse, with the input named.
+#[derive(Debug, thiserror::Error)]
+pub enum NnError {
+    #[error("{0}")]
+    Spec(String),
+    #[error("checkpoint {path}: {what}")]
+    Checkpoint { path: String, what: String },
+    #[error("{path}: {source}")]
+    Io {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("libtorch: {0}")]
+    Torch(#[from] tch::TchError),
+}
 
 use serde::Serialize;
 

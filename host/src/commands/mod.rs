@@ -4,6 +4,7 @@ mod check;
 mod list;
 mod play;
 mod serve;
+mod train;
 
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -22,6 +23,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Check(args)) => check::run(&search, &args),
         Some(Command::Play(args)) => play::run(&search, &args),
         Some(Command::Serve(args)) => serve::run(&search, &args),
+        Some(Command::Train(args)) => train::run(&search, &args),
         None => bail!("nothing to do: give a subcommand, or --plugin P to play (see --help)"),
     }
 }

@@ -1,0 +1,280 @@
+//! DQN (Mnih et al. 2015, "Human-level control through deep reinforcement learning") with the
+//! double-Q target (van Hasselt et al. 2016): the online network picks the next action, the
+//! target network values it. CleanRL `dqn_atari.py` structure: epsilon-greedy acting with a
+//! linear schedule, a replay buffer, one gradient step every `train_frequency` env steps after
+//! `learning_starts`, a target network refreshed every `target_network_frequency` env steps.
+//! The TD loss is Huber (the paper's error clipping). Exploration and every max over actions
+//! are restricted to legal actions. A MultiDiscrete action gets one Q head per branch and the
+//! branches share the mean target (action branching, Tavakoli et al. 2018); with one component
+//! this is plain DQN.
+
+use bot_host_nn::checkpoint::{Checkpoint, var_tensors};
+use bot_host_nn::dist::{argmax_row, branch_argmax, branch_offsets};
+use bot_host_nn::{NetConfig, Optimizer, QConfig, QNetwork, target};
+use bot_host_policy::VecEnv;
+use bot_host_policy::random::sample_legal;
+use bot_host_sdk::EnvSpec;
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
+use tch::{Device, Kind, Reduction, Tensor, nn};
+
+use crate::envs::Workers;
+use crate::hyper::{check, merge};
+use crate::offpolicy::{Experience, Minibatch, linear, steps_due};
+use crate::onpolicy::to_host;
+use crate::run::{Ctx, Learner};
+use crate::{Algo, LearnError};
+
+/// Defaults: CleanRL `dqn_atari.py`, except `buffer_size` (1e6 there; observations here are
+/// stored whole, without frame-stack sharing, so 1e5 keeps memory in bounds).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct DqnHyper {
+    /// Replay capacity in transitions (1e5).
+    pub buffer_size: usize,
+    /// Adam learning rate (1e-4) and epsilon (1e-8, PyTorch's default).
+    pub learning_rate: f64,
+    pub adam_eps: f64,
+    /// Discount (0.99).
+    pub gamma: f64,
+    /// Target update rate: 1.0 is a hard copy (1.0).
+    pub tau: f64,
+    /// Env steps between target updates (1000).
+    pub target_network_frequency: u64,
+    /// Minibatch size (32).
+    pub batch_size: usize,
+    /// Epsilon from `start_e` (1.0) to `end_e` (0.01) over `exploration_fraction` (0.1) of the run.
+    pub start_e: f64,
+    pub end_e: f64,
+    pub exploration_fraction: f64,
+    /// Transitions in replay before learning starts (80000).
+    pub learning_starts: u64,
+    /// Env steps per gradient step (4).
+    pub train_frequency: f64,
+    /// Double-Q target (true).
+    pub double: bool,
+    /// Optional global gradient-norm clip (off, as in CleanRL).
+    pub max_grad_norm: Option<f64>,
+    #[serde(flatten)]
+    pub net: NetConfig,
+}
+
+impl Default for DqnHyper {
+    fn default() -> Self {
+        DqnHyper {
+            buffer_size: 100_000,
+            learning_rate: 1e-4,
+            adam_eps: 1e-8,
+            gamma: 0.99,
+            tau: 1.0,
+            target_network_frequency: 1000,
+            batch_size: 32,
+            start_e: 1.0,
+            end_e: 0.01,
+            exploration_fraction: 0.1,
+            learning_starts: 80_000,
+            train_frequency: 4.0,
+            double: true,
+            max_grad_norm: None,
+            net: NetConfig::default(),
+        }
+    }
+}
+
+fn hyper(o: &Map<String, Value>) -> Result<DqnHyper, LearnError> {
+    let h: DqnHyper = merge(Algo::Dqn, &DqnHyper::default(), o)?;
+    check(
+        Algo::Dqn,
+        h.batch_size > 0 && h.buffer_size > 0,
+        "batch_size and buffer_size must be at least 1",
+    )?;
+    check(
+        Algo::Dqn,
+        h.train_frequency > 0.0,
+        "train_frequency must be positive",
+    )?;
+    check(
+        Algo::Dqn,
+        (0.0..=1.0).contains(&h.tau),
+        "tau must be in [0, 1]",
+    )?;
+    Ok(h)
+}
+
+const Q: QConfig = QConfig {
+    dueling: false,
+    noisy_sigma0: None,
+    atoms: 1,
+};
+
+/// The Q network for a spec from stored hyperparameters (what `load_agent` rebuilds).
+pub(crate) fn network(
+    vs: &nn::VarStore,
+    spec: &EnvSpec,
+    stored: &Value,
+) -> Result<QNetwork, LearnError> {
+    let o = stored.as_object().cloned().unwrap_or_default();
+    Ok(QNetwork::new(
+        &(vs.root() / "model"),
+        spec,
+        &hyper(&o)?.net,
+        Q,
+    )?)
+}
+
+pub(crate) struct Dqn {
+    h: DqnHyper,
+    vs: nn::VarStore,
+    q: QNetwork,
+    target_vs: nn::VarStore,
+    target: QNetwork,
+    opt: Optimizer,
+    workers: Workers,
+    exp: Experience,
+    due: f64,
+    last_target: u64,
+    diag: [f64; 3],
+}
+
+impl Dqn {
+    pub(crate) fn new(
+        envs: Vec<Box<dyn VecEnv + Send>>,
+        spec: &EnvSpec,
+        overrides: &Map<String, Value>,
+        seed: u64,
+        device: Device,
+    ) -> Result<Dqn, LearnError> {
+        let h = hyper(overrides)?;
+        let vs = nn::VarStore::new(device);
+        let q = QNetwork::new(&(vs.root() / "model"), spec, &h.net, Q)?;
+        let mut target_vs = nn::VarStore::new(device);
+        let target_net = QNetwork::new(&(target_vs.root() / "model"), spec, &h.net, Q)?;
+        target::update(&target_vs, &vs, 1.0)?;
+        target_vs.freeze();
+        let opt = Optimizer::adam(&vs, h.learning_rate, h.adam_eps);
+        let workers = Workers::start(envs, spec, seed)?;
+        let exp = Experience::new(spec, workers.rows, h.buffer_size, None, 1, h.gamma as f32);
+        Ok(Dqn {
+            h,
+            vs,
+            q,
+            target_vs,
+            target: target_net,
+            opt,
+            workers,
+            exp,
+            due: 0.0,
+            last_target: 0,
+            diag: [f64::NAN; 3],
+        })
+    }
+
+    fn train_step(&mut self, ctx: &mut Ctx) {
+        let h = &self.h;
+        let space = &self.q.space;
+        let s = self.exp.replay.sample(h.batch_size, 0.0, &mut ctx.rng);
+        let mb = Minibatch::new(&s, space.action_len(), ctx.device);
+        // Double-Q target: r + discount * Q_target(s', argmax_a Q_online(s', a)), legal a only.
+        let td_target = tch::no_grad(|| {
+            let next_t = self.target.forward(&mb.next_obs).squeeze_dim(-1);
+            let chooser = if h.double {
+                self.q.forward(&mb.next_obs).squeeze_dim(-1)
+            } else {
+                next_t.shallow_clone()
+            };
+            let (_, idx) = branch_argmax(&chooser, &mb.next_obs.mask, space);
+            let next_q = next_t
+                .gather(1, &idx, false)
+                .mean_dim(1, false, Kind::Float);
+            &mb.rewards + &mb.discounts * next_q
+        });
+        let idx = &mb.actions + branch_offsets(space, ctx.device);
+        let q_taken = self
+            .q
+            .forward(&mb.obs)
+            .squeeze_dim(-1)
+            .gather(1, &idx, false);
+        let td_target = td_target.unsqueeze(1).expand_as(&q_taken);
+        let loss = q_taken.smooth_l1_loss(&td_target, Reduction::Mean, 1.0);
+        self.opt.backward_step(&loss, h.max_grad_norm);
+        ctx.updates += 1;
+        self.diag[0] = f64::try_from(&loss).unwrap_or(f64::NAN);
+        self.diag[1] = f64::try_from(q_taken.mean(Kind::Float)).unwrap_or(f64::NAN);
+    }
+}
+
+impl Learner for Dqn {
+    fn iterate(&mut self, ctx: &mut Ctx) -> Result<(), LearnError> {
+        let h = &self.h;
+        let eps = linear(
+            h.start_e,
+            h.end_e,
+            h.exploration_fraction * ctx.total_steps as f64,
+            ctx.env_steps as f64,
+        );
+        // Act epsilon-greedily among legal actions.
+        let space = &self.q.space;
+        let rows = self.workers.rows;
+        let (l, a) = (space.logits_len(), space.action_len());
+        let q = tch::no_grad(|| to_host(&self.q.forward(&self.workers.obs.to_tensors(ctx.device))));
+        let nvec: Vec<u32> = space.nvec.iter().map(|&n| n as u32).collect();
+        let mut actions = vec![0i32; rows * a];
+        for r in 0..rows {
+            let mask = self.workers.obs.mask_row(r);
+            let out = &mut actions[r * a..(r + 1) * a];
+            if ctx.rng.unit() < eps {
+                sample_legal(&nvec, mask, &mut ctx.rng, out);
+            } else {
+                argmax_row(&q[r * l..(r + 1) * l], mask, space, out);
+            }
+        }
+        self.exp.step(&mut self.workers, &actions, ctx)?;
+        // Learn.
+        let h = &self.h;
+        let warm = (h.learning_starts.min(h.buffer_size as u64) as usize).max(h.batch_size);
+        if self.exp.replay.len() >= warm {
+            for _ in 0..steps_due(&mut self.due, rows, h.train_frequency) {
+                self.train_step(ctx);
+            }
+            let f = self.h.target_network_frequency.max(1);
+            if ctx.env_steps / f > self.last_target / f {
+                target::update(&self.target_vs, &self.vs, self.h.tau)?;
+                self.last_target = ctx.env_steps;
+            }
+        }
+        self.diag[2] = eps;
+        Ok(())
+    }
+
+    fn state(&self) -> Vec<(String, Tensor)> {
+        let mut s = var_tensors(&self.vs, "");
+        s.extend(var_tensors(&self.target_vs, "target."));
+        s.extend(self.opt.state("optim."));
+        s
+    }
+
+    fn restore(&mut self, ckpt: &Checkpoint) -> Result<(), LearnError> {
+        ckpt.load_vars(&self.vs, "")?;
+        ckpt.load_vars(&self.target_vs, "target.")?;
+        self.opt.load_state("optim.", &ckpt.tensors)?;
+        self.last_target = ckpt.meta.env_steps;
+        Ok(())
+    }
+
+    fn diagnostics(&self) -> Vec<(&'static str, f64)> {
+        ["td_loss", "q_values", "epsilon"]
+            .into_iter()
+            .zip(self.diag)
+            .collect()
+    }
+
+    fn hyper(&self) -> Value {
+        serde_json::to_value(&self.h).unwrap_or(Value::Null)
+    }
+
+    #[cfg(test)]
+    fn greedy(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<i32> {
+        let scores = crate::agent::q_values(&self.q, None, &rows.to_tensors(device));
+        crate::agent::greedy(&scores, rows, &self.q.space)
+    }
+}

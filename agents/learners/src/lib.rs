@@ -1,0 +1,156 @@
+//! The model-free learners of bot-host on tch: PPO, A2C, DQN (double), Rainbow and IMPALA.
+//!
+//! This crate owns the algorithms (one file each, CleanRL style: hyperparameters with their
+//! sources, rollout, loss, update), the training run around them ([`train`]: threaded
+//! environments, progress, metrics, checkpoints, resume, a clean stop) and the agent that plays
+//! from a checkpoint ([`load_agent`]). It sees only the adapter, an `EnvSpec` and batches from
+//! [`VecEnv`]s, so it works on every bridge; it must never know which game it plays, never
+//! link a bridge or the host, and never leave a half-written file in a run's folder.
+//!
+//! # Library API
+//!
+//! ```text
+//! Algo::from_str("ppo") -> Result<Algo, LearnError>   // ppo, a2c, dqn, rainbow, impala
+//! Algo::default_hyper(self) -> serde_json::Value       // every hyperparameter and its default
+//! hyper::parse_override("learning_rate=1e-3") -> Option<(String, Value)>   // for `--set`
+//! train(algo, envs: Vec<Box<dyn VecEnv + Send>>, &TrainConfig, out_dir: &Path,
+//!       &mut dyn TrainHooks) -> Result<TrainSummary, LearnError>
+//! load_agent(path: &Path, &EnvSpec, tch::Device) -> Result<Box<dyn Agent>, LearnError>
+//! load_agent_with(path, &EnvSpec, tch::Device, AgentOptions { greedy, epsilon }) -> ...
+//! resolve_checkpoint(path) -> Result<PathBuf, LearnError>  // file, or DIR's final, else newest
+//! evaluate(&mut dyn Agent, &mut dyn VecEnv, episodes, seed) -> Result<Evaluation, LearnError>
+//! eval::evaluate_slots(&mut [&mut dyn Agent], &mut dyn VecEnv, episodes, seed) -> ...
+//! Versus::new(two_host_slot_env, opponent: Box<dyn Agent>) -> Result<Versus, BridgeError>
+//! ```
+//!
+//! `envs` holds one VecEnv per worker thread (auto-resetting, every row the learner's); a
+//! [`Versus`] turns a two-host-slot env into a one-slot one whose other slot a host agent
+//! (e.g. `random`) drives. [`TrainHooks::should_stop`] is how a Ctrl-C handler ends a run: it
+//! is checked between iterations, and the run then saves a checkpoint, final.safetensors and
+//! summary.json (`"interrupted": true`) before returning.
+//!
+//! A run's folder holds `checkpoint-<env_steps>.safetensors`, `final.safetensors`,
+//! `metrics.csv` (one row per evaluation: `env_steps, wall_s, steps_per_s, updates, episodes,
+//! mean_return, win_rate, mean_cost, cumulative_cost`, then the algorithm's own diagnostics)
+//! and `summary.json` (the last row, the algorithm, its hyperparameters, the spec). Every file
+//! is written atomically. "Evaluation" rows report the training episodes that finished in a
+//! window of the last [`stats::WINDOW`] episodes; [`evaluate`] plays separate episodes.
+//!
+//! Determinism: on CPU a run is a function of its seed (`tch::manual_seed`, seeded envs, host
+//! sampling with a seeded RNG), except IMPALA, whose actors run asynchronously by design.
+
+pub mod agent;
+mod envs;
+pub mod eval;
+pub mod hyper;
+mod metrics;
+mod offpolicy;
+mod onpolicy;
+mod run;
+pub mod stats;
+#[cfg(test)]
+mod tests;
+pub mod versus;
+
+pub mod a2c;
+pub mod dqn;
+pub mod impala;
+pub mod ppo;
+pub mod rainbow;
+
+use std::fmt;
+use std::str::FromStr;
+
+pub use agent::{AgentOptions, load_agent, load_agent_with, resolve_checkpoint};
+pub use bot_host_policy::VecEnv;
+pub use eval::{Evaluation, evaluate};
+pub use run::{NoHooks, Progress, TrainConfig, TrainHooks, TrainSummary, train};
+pub use versus::Versus;
+
+/// The learning algorithms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Algo {
+    Ppo,
+    A2c,
+    Dqn,
+    Rainbow,
+    Impala,
+}
+
+impl Algo {
+    pub const ALL: [Algo; 5] = [Algo::Ppo, Algo::A2c, Algo::Dqn, Algo::Rainbow, Algo::Impala];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Algo::Ppo => "ppo",
+            Algo::A2c => "a2c",
+            Algo::Dqn => "dqn",
+            Algo::Rainbow => "rainbow",
+            Algo::Impala => "impala",
+        }
+    }
+
+    /// Every hyperparameter of the algorithm with its default (the keys `TrainConfig::hyper`
+    /// may override).
+    pub fn default_hyper(self) -> serde_json::Value {
+        let v = match self {
+            Algo::Ppo => serde_json::to_value(ppo::PpoHyper::default()),
+            Algo::A2c => serde_json::to_value(a2c::A2cHyper::default()),
+            Algo::Dqn => serde_json::to_value(dqn::DqnHyper::default()),
+            Algo::Rainbow => serde_json::to_value(rainbow::RainbowHyper::default()),
+            Algo::Impala => serde_json::to_value(impala::ImpalaHyper::default()),
+        };
+        v.unwrap_or(serde_json::Value::Null)
+    }
+}
+
+impl fmt::Display for Algo {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Algo {
+    type Err = LearnError;
+
+    fn from_str(s: &str) -> Result<Algo, LearnError> {
+        Algo::ALL
+            .into_iter()
+            .find(|a| a.name().eq_ignore_ascii_case(s))
+            .ok_or_else(|| LearnError::UnknownAlgo(s.to_owned()))
+    }
+}
+
+/// Everything a learner refuses, each naming the input at fault.
+#[derive(Debug, thiserror::Error)]
+pub enum LearnError {
+    #[error("unknown algorithm `{0}` (valid: ppo, a2c, dqn, rainbow, impala)")]
+    UnknownAlgo(String),
+    #[error("{algo} hyperparameters: {what}")]
+    Hyper { algo: Algo, what: String },
+    #[error("environment: {0}")]
+    Env(String),
+    #[error(
+        "checkpoint {path} was trained for {trained}, but this environment is {env}; train a new agent for it"
+    )]
+    SpecMismatch {
+        path: String,
+        trained: String,
+        env: String,
+    },
+    #[error("{path}: {what}")]
+    Run { path: String, what: String },
+    #[error(transparent)]
+    Nn(#[from] bot_host_nn::NnError),
+    #[error("libtorch: {0}")]
+    Torch(#[from] tch::TchError),
+}
+
+impl LearnError {
+    pub(crate) fn run(path: &std::path::Path, what: impl Into<String>) -> LearnError {
+        LearnError::Run {
+            path: path.display().to_string(),
+            what: what.into(),
+        }
+    }
+}

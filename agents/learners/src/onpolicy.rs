@@ -1,0 +1,144 @@
+//! What the on-policy learners (PPO, A2C) and IMPALA's actors share: acting with a masked
+//! policy on a batch of rows, and collecting a `T`-step rollout from the workers.
+
+use bot_host_nn::dist::{MaskedCategorical, sample_row};
+use bot_host_nn::obs::{Obs, ObsRows};
+use bot_host_nn::{ActionSpace, ActorCritic};
+use bot_host_sdk::Rng;
+use tch::{Device, Kind, Tensor};
+
+use crate::LearnError;
+use crate::envs::Workers;
+use crate::run::Ctx;
+
+/// A tensor's values on the host as f32.
+pub(crate) fn to_host(t: &Tensor) -> Vec<f32> {
+    let t = t
+        .detach()
+        .to_device(Device::Cpu)
+        .to_kind(Kind::Float)
+        .contiguous();
+    let n = t.numel();
+    let mut v = vec![0f32; n];
+    t.copy_data(&mut v, n);
+    v
+}
+
+/// One decision for every row of `rows` (already on the device as `obs`).
+pub(crate) struct Acted {
+    pub actions: Vec<i32>,
+    /// `[B, action_len]` i64 on the device.
+    pub action_tensor: Tensor,
+    pub logp: Vec<f32>,
+    pub values: Vec<f32>,
+}
+
+/// Sample from the masked policy (host-side, seeded) without building a graph.
+pub(crate) fn act(model: &ActorCritic, rows: &ObsRows, obs: &Obs, rng: &mut Rng) -> Acted {
+    let _g = tch::no_grad_guard();
+    let space: &ActionSpace = &model.space;
+    let (logits, value) = model.forward(obs);
+    let dist = MaskedCategorical::new(&logits, &obs.mask, space);
+    let probs = to_host(&dist.probs());
+    let (l, a) = (space.logits_len(), space.action_len());
+    let mut actions = vec![0i32; rows.rows * a];
+    for r in 0..rows.rows {
+        sample_row(
+            &probs[r * l..(r + 1) * l],
+            rows.mask_row(r),
+            space,
+            rng,
+            &mut actions[r * a..(r + 1) * a],
+        );
+    }
+    let action_tensor = Tensor::from_slice(&actions)
+        .to_kind(Kind::Int64)
+        .view([rows.rows as i64, a as i64])
+        .to_device(obs.mask.device());
+    let logp = to_host(&dist.log_prob(&action_tensor));
+    Acted {
+        actions,
+        action_tensor,
+        logp,
+        values: to_host(&value),
+    }
+}
+
+/// `T` steps of every row, step-major (`index = t * rows + row`).
+pub(crate) struct Rollout {
+    pub obs: Vec<Obs>,
+    pub actions: Vec<Tensor>,
+    pub logp: Vec<f32>,
+    pub values: Vec<f32>,
+    pub rewards: Vec<f32>,
+    pub dones: Vec<f32>,
+    /// V of the observation after the last step, for bootstrapping.
+    pub last_values: Vec<f32>,
+}
+
+impl Rollout {
+    /// Observations `[T * rows, ...]` and actions `[T * rows, action_len]`, step-major.
+    pub fn flat(&self) -> (Obs, Tensor) {
+        (Obs::cat(&self.obs), Tensor::cat(&self.actions, 0))
+    }
+}
+
+/// Run the policy for `steps` vector steps on every worker, counting them in `ctx`.
+pub(crate) fn collect(
+    model: &ActorCritic,
+    workers: &mut Workers,
+    steps: usize,
+    ctx: &mut Ctx,
+) -> Result<Rollout, LearnError> {
+    let n = workers.rows;
+    let mut ro = Rollout {
+        obs: Vec::with_capacity(steps),
+        actions: Vec::with_capacity(steps),
+        logp: Vec::with_capacity(steps * n),
+        values: Vec::with_capacity(steps * n),
+        rewards: Vec::with_capacity(steps * n),
+        dones: Vec::with_capacity(steps * n),
+        last_values: Vec::new(),
+    };
+    for _ in 0..steps {
+        let obs = workers.obs.to_tensors(ctx.device);
+        let a = act(model, &workers.obs, &obs, &mut ctx.rng);
+        workers.step(&a.actions)?;
+        ctx.record(&workers.costs, &workers.episodes);
+        ro.obs.push(obs);
+        ro.actions.push(a.action_tensor);
+        ro.logp.extend_from_slice(&a.logp);
+        ro.values.extend_from_slice(&a.values);
+        ro.rewards.extend_from_slice(&workers.rewards);
+        ro.dones.extend_from_slice(&workers.dones);
+    }
+    let _g = tch::no_grad_guard();
+    let (_, v) = model.forward(&workers.obs.to_tensors(ctx.device));
+    ro.last_values = to_host(&v);
+    Ok(ro)
+}
+
+/// The explained variance of `values` as predictors of `returns` (CleanRL's diagnostic).
+pub(crate) fn explained_variance(values: &[f32], returns: &[f32]) -> f64 {
+    let n = returns.len().max(1) as f64;
+    let mean = |x: &mut dyn Iterator<Item = f64>| x.sum::<f64>() / n;
+    let my = mean(&mut returns.iter().map(|&y| f64::from(y)));
+    let vy = mean(&mut returns.iter().map(|&y| (f64::from(y) - my).powi(2)));
+    let md = mean(&mut returns.iter().zip(values).map(|(&y, &v)| f64::from(y - v)));
+    let vd = mean(
+        &mut returns
+            .iter()
+            .zip(values)
+            .map(|(&y, &v)| (f64::from(y - v) - md).powi(2)),
+    );
+    if vy == 0.0 { f64::NAN } else { 1.0 - vd / vy }
+}
+
+/// A shuffled `0..n` from the learner's stream (Fisher-Yates), for minibatches.
+pub(crate) fn permutation(n: usize, rng: &mut Rng) -> Vec<i64> {
+    let mut p: Vec<i64> = (0..n as i64).collect();
+    for i in (1..n).rev() {
+        p.swap(i, rng.below(i + 1));
+    }
+    p
+}

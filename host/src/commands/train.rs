@@ -1,0 +1,172 @@
+//! `bot-host train`: a learner against a bridge bot (or a host agent), with a progress bar,
+//! checkpoints, metrics and Ctrl-C that saves before it exits.
+
+use std::process::ExitCode;
+use std::str::FromStr;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use anyhow::{Context, bail};
+use bot_host_learners::{Algo, Progress, TrainConfig, TrainHooks, Versus, train};
+use bot_host_policy::VecEnv;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::cli::TrainArgs;
+use crate::lineup::{SlotAgent, make_host_agent, player_count, resolve};
+use crate::plugin::SearchPath;
+use crate::vec_env::PoolVecEnv;
+
+/// The device named by `--device`.
+pub fn device(name: &str) -> anyhow::Result<tch::Device> {
+    let backend = bot_host_nn::Backend::probe();
+    match name {
+        "auto" => Ok(backend.default_device()),
+        "cpu" => Ok(tch::Device::Cpu),
+        "cuda" | "cuda:0" if backend.cuda_devices > 0 => Ok(tch::Device::Cuda(0)),
+        "cuda" | "cuda:0" => bail!(
+            "--device {name}: no CUDA device is visible (libtorch {}, CUDA linked: {})",
+            backend.libtorch,
+            backend.cuda_linked
+        ),
+        other => bail!("--device {other}: expected cpu, cuda or auto"),
+    }
+}
+
+struct BarHooks {
+    bar: ProgressBar,
+    stop: Arc<AtomicBool>,
+}
+
+impl TrainHooks for BarHooks {
+    fn on_progress(&mut self, p: &Progress) {
+        self.bar.set_position(p.env_steps);
+        self.bar.set_message(format!(
+            "{:.0} steps/s · return {:.3} · win {:.1}% · cost {:.3}",
+            p.steps_per_s,
+            p.mean_return,
+            100.0 * p.win_rate,
+            p.mean_cost
+        ));
+    }
+
+    fn should_stop(&self) -> bool {
+        self.stop.load(Ordering::SeqCst)
+    }
+}
+
+pub fn run(search: &SearchPath, args: &TrainArgs) -> anyhow::Result<ExitCode> {
+    if let Some(s) = &args.game.scenario {
+        bail!(
+            "--scenario {}: training does not apply scenario hooks yet; use play",
+            s.display()
+        );
+    }
+    let algo = Algo::from_str(&args.agent)?;
+    let device = device(&args.device)?;
+    let plugin = super::load(&args.game.plugin, search)?;
+    let options = args.game.options_json();
+    let players = player_count(&plugin, &options)?;
+    let opponent = match (players, &args.opponent) {
+        (1, Some(_)) => bail!("--opponent: `{}` is a one-player game", plugin.name()),
+        (1, None) => None,
+        (_, o) => Some(resolve(&plugin, o.as_deref().unwrap_or("random")).context("--opponent")?),
+    };
+    let lineup: Vec<String> = (0..players)
+        .map(|i| match (&opponent, i) {
+            (_, 0) | (None, _) | (Some(SlotAgent::Host(_)), _) => "host".to_owned(),
+            (Some(SlotAgent::Bridge(b)), _) => b.clone(),
+            (Some(SlotAgent::External), _) => "external".to_owned(),
+            (Some(SlotAgent::Checkpoint(p)), _) => {
+                format!("unsupported checkpoint opponent {p}")
+            }
+        })
+        .collect();
+    if let Some(SlotAgent::Checkpoint(p)) = &opponent {
+        bail!("--opponent {p}: training against a checkpoint is not supported yet");
+    }
+    let mut envs: Vec<Box<dyn VecEnv + Send>> = Vec::new();
+    for _ in 0..args.threads {
+        let env = PoolVecEnv::new(&plugin, &lineup, &options, args.envs as usize)?;
+        envs.push(match &opponent {
+            Some(SlotAgent::Host(name)) if players == 2 => {
+                Box::new(Versus::new(Box::new(env), make_host_agent(name))?)
+            }
+            Some(SlotAgent::Host(_)) => {
+                bail!("--opponent: host agents can train against two-player games only")
+            }
+            _ => Box::new(env),
+        });
+    }
+    let cfg = TrainConfig {
+        steps: args.steps,
+        seed: args.seed,
+        device,
+        hyper: args.hyper.iter().cloned().collect(),
+        checkpoint_every: args.checkpoint_every,
+        eval_every: args.eval_every,
+        resume: args.resume,
+    };
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        // The first Ctrl-C asks the run to save and stop; a second one ends the process.
+        let stop = Arc::clone(&stop);
+        ctrlc::set_handler(move || {
+            if stop.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+            eprintln!("\ninterrupted: saving a checkpoint before stopping (Ctrl-C again to quit)");
+        })
+        .context("cannot install the Ctrl-C handler")?;
+    }
+    let bar = if args.json {
+        ProgressBar::hidden()
+    } else {
+        let b = ProgressBar::new(args.steps);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} env steps · {msg}",
+            )
+            .expect("valid template"),
+        );
+        b
+    };
+    let mut hooks = BarHooks {
+        bar: bar.clone(),
+        stop,
+    };
+    let summary = train(algo, envs, &cfg, &args.out, &mut hooks)?;
+    bar.finish_and_clear();
+    if args.json {
+        println!("{}", serde_json::to_string(&summary)?);
+    } else {
+        let p = &summary.last;
+        println!(
+            "{} on {} ({}) · {} env steps in {:.1} s ({:.0} steps/s){}",
+            summary.algorithm,
+            plugin.name(),
+            summary.device,
+            p.env_steps,
+            p.wall_s,
+            p.steps_per_s,
+            if summary.interrupted {
+                " · interrupted, saved"
+            } else {
+                ""
+            }
+        );
+        println!(
+            "  last window: return {:.3} · win rate {:.1}% · cost {:.3} · cumulative cost {:.1}",
+            p.mean_return,
+            100.0 * p.win_rate,
+            p.mean_cost,
+            p.cumulative_cost
+        );
+        println!("  final checkpoint: {}", summary.final_checkpoint.display());
+        println!(
+            "  play it: bot-host play --plugin {} --agent {} ...",
+            plugin.name(),
+            args.out.display()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
