@@ -590,8 +590,7 @@ fn check_step_after_done(pool: &mut Pool, first: Option<&Trajectories>) -> Outco
     let Some(env) = first.and_then(|t| t.done_env) else {
         return Ok("skipped: no episode ended within the step budget (raise --steps)".into());
     };
-    let actions = vec![0i32; pool.action_buffer_len()];
-    // Re-run to the end is not needed: the pool still holds env's finished episode.
+    // The pool still holds env's finished episode from the trajectory check.
     let e = env as u32;
     let legal = legal_actions(pool);
     match pool.step(&[e], &legal) {
@@ -608,7 +607,6 @@ fn check_step_after_done(pool: &mut Pool, first: Option<&Trajectories>) -> Outco
     let legal = legal_actions(pool);
     pool.step(&[e], &legal)
         .map_err(|err| format!("step after reset failed: {err}"))?;
-    drop(actions);
     Ok("refused with an error; the pool carried on after reset".into())
 }
 
