@@ -6,9 +6,8 @@
 
 use std::sync::Arc;
 
-use bot_host_policy::vec_env::winner;
+use bot_host_policy::vec_env::RowBook;
 use bot_host_policy::{Batch, RowOutcome, VecEnv};
-use bot_host_sdk::rng::mix_seed;
 use bot_host_sdk::{BridgeError, EnvSpec};
 
 use crate::plugin::{Plugin, Pool, PoolError};
@@ -16,9 +15,7 @@ use crate::plugin::{Plugin, Pool, PoolError};
 #[derive(Debug)]
 pub struct PoolVecEnv {
     pool: Pool,
-    ids: Vec<u32>,
-    slot_players: Vec<i32>,
-    outcomes: Vec<RowOutcome>,
+    book: RowBook,
 }
 
 impl PoolVecEnv {
@@ -35,16 +32,8 @@ impl PoolVecEnv {
             "options": options,
         });
         let pool = Pool::create(plugin, &config, num_envs)?;
-        let spec = pool.spec();
-        let slot_players: Vec<i32> = (0..spec.host_slots())
-            .map(|s| spec.host_slot_player(s).map_or(-1, |p| p as i32))
-            .collect();
-        Ok(PoolVecEnv {
-            outcomes: vec![RowOutcome::Running; num_envs * slot_players.len()],
-            ids: (0..num_envs as u32).collect(),
-            slot_players,
-            pool,
-        })
+        let book = RowBook::new(pool.spec(), num_envs);
+        Ok(PoolVecEnv { pool, book })
     }
 }
 
@@ -58,28 +47,23 @@ impl VecEnv for PoolVecEnv {
     }
 
     fn rows(&self) -> usize {
-        self.ids.len() * self.slot_players.len()
+        self.book.rows()
     }
 
     fn reset(&mut self, seed: u64) -> Result<(), BridgeError> {
-        let seeds: Vec<u64> = self
-            .ids
-            .iter()
-            .map(|&e| mix_seed(seed ^ mix_seed(u64::from(e))))
-            .collect();
-        self.outcomes.fill(RowOutcome::Running);
-        self.pool.reset(&self.ids, &seeds).map_err(bridge_error)
+        let seeds = self.book.reset_seeds(seed);
+        self.pool
+            .reset(self.book.ids(), &seeds)
+            .map_err(bridge_error)
     }
 
     fn step(&mut self, actions: &[i32]) -> Result<(), BridgeError> {
-        self.pool.step(&self.ids, actions).map_err(bridge_error)?;
-        let slots = self.slot_players.len();
+        self.pool
+            .step(self.book.ids(), actions)
+            .map_err(bridge_error)?;
         let b = &self.pool.buffers;
-        for env in 0..self.ids.len() {
-            let w = winner(b.env_events(env));
-            for (s, &player) in self.slot_players.iter().enumerate() {
-                self.outcomes[env * slots + s] = RowOutcome::of(b.is_done(env), w, player);
-            }
+        for env in 0..self.book.ids().len() {
+            self.book.record(env, b.is_done(env), b.env_events(env));
         }
         Ok(())
     }
@@ -97,12 +81,12 @@ impl VecEnv for PoolVecEnv {
     }
 
     fn done(&self, row: usize) -> (bool, bool) {
-        let env = row / self.slot_players.len().max(1);
+        let env = self.book.env_of(row);
         let b = &self.pool.buffers;
         (b.terminated[env] != 0, b.truncated[env] != 0)
     }
 
     fn outcome(&self, row: usize) -> RowOutcome {
-        self.outcomes[row]
+        self.book.outcome(row)
     }
 }

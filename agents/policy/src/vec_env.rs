@@ -4,7 +4,7 @@
 //! in-process [`DirectPool`] so learners can be tested and benchmarked on any bridge crate
 //! without the host. Rows are `envs * host_slots`; a learner drives every host slot.
 
-use bot_host_sdk::{Bridge, BridgeError, DirectPool, EnvSpec, event_kind, rng::mix_seed};
+use bot_host_sdk::{Bridge, BridgeError, DirectPool, Dtype, EnvSpec, event_kind, rng::mix_seed};
 
 use crate::{Batch, PlanesRef};
 
@@ -67,13 +67,69 @@ pub trait VecEnv {
     fn outcome(&self, row: usize) -> RowOutcome;
 }
 
+/// The bookkeeping every [`VecEnv`] over a pool shares: the env ids, the game seat of each
+/// host slot, and each row's outcome of the last step.
+#[derive(Debug, Clone)]
+pub struct RowBook {
+    ids: Vec<u32>,
+    slot_players: Vec<i32>,
+    outcomes: Vec<RowOutcome>,
+}
+
+impl RowBook {
+    pub fn new(spec: &EnvSpec, num_envs: usize) -> RowBook {
+        let slot_players: Vec<i32> = (0..spec.host_slots())
+            .map(|s| spec.host_slot_player(s).map_or(-1, |p| p as i32))
+            .collect();
+        RowBook {
+            outcomes: vec![RowOutcome::Running; num_envs * slot_players.len()],
+            ids: (0..num_envs as u32).collect(),
+            slot_players,
+        }
+    }
+
+    /// Every env id of the pool.
+    pub fn ids(&self) -> &[u32] {
+        &self.ids
+    }
+
+    pub fn rows(&self) -> usize {
+        self.outcomes.len()
+    }
+
+    /// The env a row belongs to.
+    pub fn env_of(&self, row: usize) -> usize {
+        row / self.slot_players.len().max(1)
+    }
+
+    /// One seed per env for a reset from `seed`; forgets the last step's outcomes.
+    pub fn reset_seeds(&mut self, seed: u64) -> Vec<u64> {
+        self.outcomes.fill(RowOutcome::Running);
+        self.ids
+            .iter()
+            .map(|&e| mix_seed(seed ^ mix_seed(u64::from(e))))
+            .collect()
+    }
+
+    /// Record env `env`'s last step: whether its episode ended, and its events.
+    pub fn record(&mut self, env: usize, done: bool, events: &[bot_host_sdk::Event]) {
+        let w = winner(events);
+        let slots = self.slot_players.len();
+        for (s, &player) in self.slot_players.iter().enumerate() {
+            self.outcomes[env * slots + s] = RowOutcome::of(done, w, player);
+        }
+    }
+
+    pub fn outcome(&self, row: usize) -> RowOutcome {
+        self.outcomes[row]
+    }
+}
+
 /// A [`VecEnv`] over an in-process [`DirectPool`] (auto-reset on), for tests and benchmarks.
 #[derive(Debug)]
 pub struct DirectVecEnv<B> {
     pool: DirectPool<B>,
-    ids: Vec<u32>,
-    outcomes: Vec<RowOutcome>,
-    slot_players: Vec<i32>,
+    book: RowBook,
 }
 
 impl<B: Bridge> DirectVecEnv<B> {
@@ -89,16 +145,8 @@ impl<B: Bridge> DirectVecEnv<B> {
             "options": options,
         });
         let pool = DirectPool::<B>::new(&config.to_string(), num_envs)?;
-        let slots = pool.spec().host_slots();
-        let slot_players = (0..slots)
-            .map(|s| pool.spec().host_slot_player(s).map_or(-1, |p| p as i32))
-            .collect();
-        Ok(DirectVecEnv {
-            outcomes: vec![RowOutcome::Running; num_envs * slots],
-            ids: (0..num_envs as u32).collect(),
-            pool,
-            slot_players,
-        })
+        let book = RowBook::new(pool.spec(), num_envs);
+        Ok(DirectVecEnv { pool, book })
     }
 
     pub fn pool(&self) -> &DirectPool<B> {
@@ -112,37 +160,27 @@ impl<B: Bridge> VecEnv for DirectVecEnv<B> {
     }
 
     fn rows(&self) -> usize {
-        self.ids.len() * self.slot_players.len()
+        self.book.rows()
     }
 
     fn reset(&mut self, seed: u64) -> Result<(), BridgeError> {
-        let seeds: Vec<u64> = self
-            .ids
-            .iter()
-            .map(|&e| mix_seed(seed ^ mix_seed(u64::from(e))))
-            .collect();
-        self.outcomes.fill(RowOutcome::Running);
-        self.pool.reset(&self.ids, &seeds)
+        let seeds = self.book.reset_seeds(seed);
+        self.pool.reset(self.book.ids(), &seeds)
     }
 
     fn step(&mut self, actions: &[i32]) -> Result<(), BridgeError> {
-        self.pool.step(&self.ids, actions)?;
-        let slots = self.slot_players.len();
-        for env in 0..self.ids.len() {
+        self.pool.step(self.book.ids(), actions)?;
+        for env in 0..self.book.ids().len() {
             let done = self.pool.terminated[env] != 0 || self.pool.truncated[env] != 0;
-            let winner = winner(self.pool.env_events(env));
-            for (s, &player) in self.slot_players.iter().enumerate() {
-                self.outcomes[env * slots + s] = RowOutcome::of(done, winner, player);
-            }
+            self.book.record(env, done, self.pool.env_events(env));
         }
         Ok(())
     }
 
     fn batch(&self) -> Batch<'_> {
-        let planes = if self.pool.planes_f32.is_empty() {
-            PlanesRef::U8(&self.pool.planes_u8)
-        } else {
-            PlanesRef::F32(&self.pool.planes_f32)
+        let planes = match self.pool.spec().planes.dtype {
+            Dtype::U8 => PlanesRef::U8(&self.pool.planes_u8),
+            Dtype::F32 => PlanesRef::F32(&self.pool.planes_f32),
         };
         Batch {
             spec: self.pool.spec(),
@@ -161,7 +199,7 @@ impl<B: Bridge> VecEnv for DirectVecEnv<B> {
     }
 
     fn done(&self, row: usize) -> (bool, bool) {
-        let env = row / self.slot_players.len().max(1);
+        let env = self.book.env_of(row);
         (
             self.pool.terminated[env] != 0,
             self.pool.truncated[env] != 0,
@@ -169,6 +207,6 @@ impl<B: Bridge> VecEnv for DirectVecEnv<B> {
     }
 
     fn outcome(&self, row: usize) -> RowOutcome {
-        self.outcomes[row]
+        self.book.outcome(row)
     }
 }
