@@ -4,13 +4,18 @@
 -- combat unit produced 4. Map, opponent and options are left as the command line sets them:
 --
 --   bot-host train --plugin microrts --scenario scenarios/microrts/shaped_gym.lua \
---     --map maps/8x8/basesWorkers8x8A.xml --opponent randombiased --agent ppo --steps N --out DIR
+--     --map maps/8x8/basesWorkers8x8A.xml --opponent randombiased --option skip_busy=true \
+--     --agent ppo --steps N --out DIR
+--
+-- (`skip_busy` makes a step last until one of the agent's units can be ordered again, so no
+-- step is spent on cycles where NONE is the only legal order; the rewards of the skipped
+-- cycles arrive with the step.)
 --
 -- How the terms map onto the bridge's events (bridges/microrts/README.md, "Events"):
 -- * win: the bridge's own terminal reward (+1 win, -1 loss, 0 draw) stays the outcome; this
 --   file adds 9 times it at the game's end, so the step's total is 10 times the outcome.
--- * resource gathered: RESOURCE_GATHERED of the agent (the bridge reports a return to a base;
---   Gym-μRTS also pays 1 for the harvest itself, which the bridge has no event for).
+-- * resource gathered: Gym-μRTS pays 1 for the harvest (the bridge's kind BRIDGE_DEFINED,
+--   RESOURCE_HARVESTED) and 1 for the return to a base (RESOURCE_GATHERED), both of the agent.
 -- * worker / combat unit produced: UNIT_CREATED of the agent, by unit type (Worker 3;
 --   Light 4, Heavy 5, Ranged 6); building produced: BUILDING_DONE of the agent.
 -- * valid attack: DAMAGE whose victim is the enemy (a landed attack; the two-player game
@@ -29,6 +34,9 @@ local WORKER = 1
 local BUILDING = 0.2
 local ATTACK = 1
 local COMBAT = 4
+
+-- The bridge's harvest event (bridges/microrts/README.md, "Events").
+local RESOURCE_HARVESTED = kind.BRIDGE_DEFINED
 
 local WORKER_TYPE = 3
 local LIGHT_TYPE, HEAVY_TYPE, RANGED_TYPE = 4, 5, 6
@@ -58,7 +66,7 @@ function reward(obs, events)
     return nil
   end
   local p = agent_player()
-  local r = GATHER * events:count(kind.RESOURCE_GATHERED, p)
+  local r = GATHER * (events:count(kind.RESOURCE_GATHERED, p) + events:count(RESOURCE_HARVESTED, p))
     + ATTACK * events:count(kind.DAMAGE, 1 - p)
     + BUILDING * events:count(kind.BUILDING_DONE, p)
   if events:count(kind.UNIT_CREATED, p) > 0 then

@@ -209,6 +209,10 @@ impl GameState {
                     if let Some(i) = self.unit_index(u.id) {
                         self.units[i].resources = t.harvest_amount;
                     }
+                    self.events.push(EngineEvent::Harvested {
+                        player: u.player,
+                        amount: t.harvest_amount,
+                    });
                 }
             }
             actions::RETURN => {

@@ -14,6 +14,7 @@ pub const KNOWN: &[&str] = &[
     "trace",
     "serve",
     "margin_ms",
+    "skip_busy",
 ];
 
 /// What `describe().options` says about each option.
@@ -55,6 +56,11 @@ pub fn describe() -> serde_json::Map<String, serde_json::Value> {
         "object {host, port}: play inside the real engine through SocketAI",
     );
     put(
+        "skip_busy",
+        "bool: native mode plays on through cycles in which no host unit can be given anything \
+         but NONE, so a step is one decision (default false: a step is one cycle)",
+    );
+    put(
         "margin_ms",
         "int: serve reply deadline = budget - margin (default 15)",
     );
@@ -78,6 +84,8 @@ pub struct Options {
     pub trace: Option<String>,
     pub serve: Option<(String, u16)>,
     pub margin_ms: u64,
+    /// Native mode: a step runs on until a host unit has a choice (see `describe`).
+    pub skip_busy: bool,
 }
 
 impl Options {
@@ -141,6 +149,7 @@ impl Options {
             trace: config.option("trace", None)?,
             serve,
             margin_ms: config.option("margin_ms", 15)?,
+            skip_busy: config.option("skip_busy", false)?,
         })
     }
 }

@@ -52,7 +52,13 @@ pub enum EngineEvent {
         victim: i32,
         amount: i32,
     },
+    /// Resources returned to a stockpile (`RETURN` done).
     Gathered {
+        player: i32,
+        amount: i32,
+    },
+    /// Resources picked up from a resource patch (`HARVEST` done).
+    Harvested {
         player: i32,
         amount: i32,
     },

@@ -689,7 +689,9 @@ fn many_games_win_rates() {
 /// served through `bot-host serve --agent DIR` beats RandomBiasedAI inside the real engine on
 /// basesWorkers8x8A in at least 95% of `MICRORTS_GAMES` games (default 50), with the engine's
 /// timeout check on and no crash, timeout or illegal order (slow: run with `--ignored`).
-/// Deadline fallbacks (the agent too slow for a cycle) are counted and printed.
+/// Deadline fallbacks (the agent too slow for a cycle) are counted and printed. The README
+/// ("Measured") gives the training command (`skip_busy`, the Gym-μRTS reward, 300k steps) whose
+/// agent won 50/50 and 97/100 here.
 #[test]
 #[ignore]
 fn trained_ppo_beats_random_biased() {

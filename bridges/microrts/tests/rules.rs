@@ -5,7 +5,7 @@ use bot_host_sdk::{DirectPool, Event, event_kind};
 use microrts::MicroRts;
 use microrts::actions::{self, PlayerAction, UnitAction};
 use microrts::map::Map;
-use microrts::state::GameState;
+use microrts::state::{EngineEvent, GameState};
 use microrts::units::{BASE, UnitTypeTable, WORKER};
 
 const EMPTY: &str = "0000000000000000000000000";
@@ -102,8 +102,28 @@ fn harvest_then_return_adds_one_resource() {
     run(&mut gs, 1);
     assert_eq!(gs.unit(1).unwrap().resources, 1, "harvestTime = 20");
     assert_eq!(gs.unit(0).unwrap().resources, 2);
+    let harvested = EngineEvent::Harvested {
+        player: 0,
+        amount: 1,
+    };
+    assert_eq!(
+        gs.events,
+        [harvested],
+        "the harvest cycle reports the pick-up"
+    );
     order(&mut gs, &[(1, UnitAction::dir(actions::RETURN, 1))]);
-    run(&mut gs, 10);
+    run(&mut gs, 9);
+    assert!(gs.events.is_empty(), "{:?}", gs.events);
+    run(&mut gs, 1);
+    let gathered = EngineEvent::Gathered {
+        player: 0,
+        amount: 1,
+    };
+    assert_eq!(
+        gs.events,
+        [gathered],
+        "the return cycle reports the delivery"
+    );
     assert_eq!(gs.resources[0], 1);
     assert_eq!(gs.unit(1).unwrap().resources, 0);
 }
@@ -415,4 +435,45 @@ proptest::proptest! {
             }
         }
     }
+}
+
+/// `skip_busy`: a step runs until a host unit can be ordered again, so a 10-cycle move is one
+/// step (and one cycle without it); the opponent's units go on acting meanwhile.
+#[test]
+fn skip_busy_makes_a_step_last_until_the_next_decision() {
+    let dir = std::env::temp_dir().join(format!("microrts-skip-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("lone_worker.xml");
+    // The host has one worker and nothing else to order; the passive enemy has a base.
+    let xml = format!(
+        "<rts.PhysicalGameState width=\"5\" height=\"5\"><terrain>{EMPTY}</terrain><players>\
+         <rts.Player ID=\"0\" resources=\"0\"/><rts.Player ID=\"1\" resources=\"0\"/></players><units>\
+         <rts.units.Unit type=\"Worker\" ID=\"1\" player=\"0\" x=\"1\" y=\"1\" resources=\"0\" hitpoints=\"1\"/>\
+         <rts.units.Unit type=\"Base\" ID=\"2\" player=\"1\" x=\"4\" y=\"4\" resources=\"0\" hitpoints=\"10\"/>\
+         </units></rts.PhysicalGameState>"
+    );
+    std::fs::write(&path, xml).unwrap();
+    let cycle_after_a_move = |skip: bool| {
+        let cfg = serde_json::json!({
+            "players": ["host", "passive"],
+            "options": {"map": path.to_str().unwrap(), "max_cycles": 1000, "skip_busy": skip},
+        });
+        let mut pool = DirectPool::<MicroRts>::new(&cfg.to_string(), 1).unwrap();
+        pool.reset(&[0], &[0]).unwrap();
+        let mut acts = vec![0; pool.action_buffer_len()];
+        let cell = 5 + 1; // (1, 1)
+        acts[cell * 7] = actions::MOVE as i32;
+        acts[cell * 7 + 1] = 1; // right
+        pool.step(&[0], &acts).unwrap();
+        let cycle = (pool.vector[2] * 1000.0).round() as i32;
+        let worker_idle_at_2_1 = pool.mask[(5 + 2) * microrts::observation::CELL_LOGITS + 1] == 1;
+        (cycle, worker_idle_at_2_1)
+    };
+    assert_eq!(cycle_after_a_move(false), (1, false), "one cycle per step");
+    assert_eq!(
+        cycle_after_a_move(true),
+        (10, true),
+        "the step ends when the move (moveTime 10) is done and the worker can move again"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -19,6 +19,10 @@ use crate::options::Options;
 use crate::serve::Server;
 use crate::state::GameState;
 
+/// Event kind of a harvest (`HARVEST` done: resources picked up, `value` = amount); the
+/// return to a base is `RESOURCE_GATHERED`.
+pub const RESOURCE_HARVESTED: u32 = bot_host_sdk::event_kind::EVENT_BRIDGE_DEFINED;
+
 /// One game: its state, the bots of bridge-driven slots and the reusable order buffers.
 #[derive(Debug)]
 struct Env {
@@ -46,6 +50,9 @@ pub struct MicroRts {
     server: Option<Server>,
     /// Serve games whose map size differs from the spec's (played with the fallback).
     size_mismatches: u64,
+    /// `skip_busy`: the all-NONE host actions of the extra cycles, and a mask buffer.
+    none_actions: Vec<i32>,
+    mask_scratch: Vec<u8>,
 }
 
 /// Value names of every GridNet component.
@@ -224,6 +231,14 @@ impl Bridge for MicroRts {
                 driver: d.clone(),
             })
             .collect();
+        let host_rows = drivers.iter().filter(|d| **d == Driver::Host).count();
+        // With `skip_busy` a step spans many cycles, so it may carry many more events.
+        let events_per_cycle = 4 * cells + 8;
+        let max_events_per_step = if opts.skip_busy {
+            16 * events_per_cycle
+        } else {
+            events_per_cycle
+        };
         let spec = EnvSpec {
             name: "microrts".into(),
             players,
@@ -251,7 +266,7 @@ impl Bridge for MicroRts {
                 cells,
                 names: action_names(),
             },
-            max_events_per_step: 4 * cells + 8,
+            max_events_per_step,
             max_episode_steps: Some(opts.max_cycles as u64),
             render: None,
         };
@@ -264,6 +279,8 @@ impl Bridge for MicroRts {
             envs,
             server: None,
             size_mismatches: 0,
+            none_actions: vec![0; host_rows * cells * NVEC.len()],
+            mask_scratch: vec![0; cells * CELL_LOGITS],
         })
     }
 

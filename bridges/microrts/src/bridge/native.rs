@@ -7,7 +7,7 @@ use std::io::Write;
 use bot_host_sdk::{Driver, EnvOut, Event, event_kind};
 
 use super::{Env, MicroRts};
-use crate::observation;
+use crate::observation::{self, CELL_LOGITS, NVEC};
 use crate::options::CostKind;
 use crate::state::EngineEvent;
 
@@ -50,7 +50,37 @@ impl MicroRts {
         }
     }
 
+    /// One step in native mode: one cycle with the host's `actions`, then, with `skip_busy`,
+    /// more cycles with host orders of NONE (the bots still decide) until a host unit can be
+    /// given something else or the game ends. Events and costs add up over the cycles.
     pub(super) fn native_step(&mut self, e: usize, actions: &[i32], out: &mut EnvOut<'_>) {
+        self.native_cycle(e, actions, out);
+        if !self.opts.skip_busy {
+            return;
+        }
+        let none = std::mem::take(&mut self.none_actions);
+        while !self.envs[e].done && !self.host_has_choice(e) {
+            self.native_cycle(e, &none, out);
+        }
+        self.none_actions = none;
+    }
+
+    /// Whether a host slot's mask allows some cell more than NONE now.
+    fn host_has_choice(&mut self, e: usize) -> bool {
+        let mut mask = std::mem::take(&mut self.mask_scratch);
+        let mut choice = false;
+        for &slot in &self.host_slots {
+            let player = self.player_of(&self.envs[e], slot);
+            observation::write_mask(&self.envs[e].gs, player, &mut mask);
+            choice |= mask
+                .chunks_exact(CELL_LOGITS)
+                .any(|cell| cell[1..NVEC[0] as usize].contains(&1));
+        }
+        self.mask_scratch = mask;
+        choice
+    }
+
+    fn native_cycle(&mut self, e: usize, actions: &[i32], out: &mut EnvOut<'_>) {
         self.decide(e, actions);
         let slots = &self.host_slots;
         let cost_kind = self.opts.cost;
@@ -80,6 +110,9 @@ impl MicroRts {
                 }
                 EngineEvent::Gathered { player, amount } => {
                     (event_kind::RESOURCE_GATHERED, player, -1, amount as f32)
+                }
+                EngineEvent::Harvested { player, amount } => {
+                    (super::RESOURCE_HARVESTED, player, -1, amount as f32)
                 }
             };
             out.events.push(Event {
