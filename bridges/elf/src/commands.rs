@@ -35,6 +35,10 @@ impl Order {
 pub(crate) struct DurCmd {
     pub seq: u32,
     pub start_tick: i32,
+    /// The tick it runs next (ELF's `CmdBase::_tick`): the tick it was issued in, then the
+    /// tick after each run. An order issued by an effect (a counter-attack) keeps the tick of
+    /// its issue and so runs first in the next tick, before that tick's decisions.
+    pub run_tick: i32,
     pub unit: UnitId,
     pub order: Order,
     pub state: u8,

@@ -1,8 +1,9 @@
 //! Fog of war with memory (games.md §3.3 "Fog of war"; `engine/player.cc:ComputeFOW`).
 //!
-//! Each tick a player sees the L1 diamond of radius `vision` around each of its units. A cell
-//! in sight forgets what it remembered and records the enemy units on it; a cell out of sight
-//! keeps what it showed when last seen (up to [`MEMORY_PER_CELL`] units).
+//! Each tick a player sees the L1 diamond of radius `vision` around each of its units (not its
+//! resource fields, which give no sight in ELF). A cell in sight forgets what it remembered and
+//! records the enemy units on it; a cell out of sight keeps what it showed when last seen (up to
+//! [`MEMORY_PER_CELL`] units).
 
 use crate::game::Game;
 use crate::geom::PointF;
@@ -68,7 +69,11 @@ pub fn compute(game: &mut Game) {
     for (p, player) in players.iter_mut().enumerate() {
         let fog = &mut player.fog;
         fog.visible.fill(false);
-        for u in units.iter().filter(|u| u.player as usize == p) {
+        // Resources give no sight, whoever owns them (`Player::ComputeFOW`: "Hide resources").
+        for u in units
+            .iter()
+            .filter(|u| u.player as usize == p && u.ty != UnitType::Resource)
+        {
             let c = u.pos.to_coord();
             if !map.is_in(c) {
                 continue;

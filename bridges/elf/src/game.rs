@@ -6,7 +6,10 @@
 //! before a tick, through [`Game::issue`].
 //!
 //! Durative orders run most recently issued first (ELF's command ordering): a new order for
-//! a unit registers when it first runs and cancels the unit's previous one.
+//! a unit registers when it first runs and cancels the unit's previous one. An order issued by
+//! an effect (a counter-attack) keeps the tick of its issue, so it runs first in the next tick,
+//! ahead of that tick's decisions, which can then replace it (`engine/cmd.h:CmdBase::operator<`,
+//! `engine/cmd_receiver.cc:ExecuteDurativeCmds`).
 
 pub use crate::commands::{Bullet, BulletState, EventKind, GameEvent, Order};
 pub(crate) use crate::commands::{DurCmd, Imm};
@@ -235,12 +238,17 @@ impl Game {
         let seq = self.next_seq;
         self.next_seq = self.next_seq.wrapping_add(1);
         let tick = self.tick;
-        let at = self.cmds.partition_point(|c| c.start_tick >= tick);
+        // ELF's queue order (`CmdBase::operator<`): earliest `_tick` first, then the most
+        // recent start, then the lowest command id.
+        let at = self
+            .cmds
+            .partition_point(|c| c.run_tick < tick || (c.run_tick == tick && c.start_tick >= tick));
         self.cmds.insert(
             at,
             DurCmd {
                 seq,
                 start_tick: tick,
+                run_tick: tick,
                 unit,
                 order,
                 state: 0,
@@ -299,9 +307,14 @@ impl Game {
     }
 
     fn run_durative(&mut self) {
+        let tick = self.tick;
+        // Orders issued by last tick's effects run first (their `_tick` is older); once every
+        // order has run, all wait for the next tick and rank by start tick alone again.
+        let resort = self.cmds.first().is_some_and(|c| c.run_tick < tick);
         let mut i = 0;
         while i < self.cmds.len() {
             let mut c = self.cmds[i];
+            c.run_tick = tick + 1;
             if !c.done {
                 if self.unit(c.unit).is_none() {
                     c.done = true;
@@ -323,6 +336,10 @@ impl Game {
             i += 1;
         }
         self.cmds.retain(|c| !c.done);
+        if resort {
+            self.cmds
+                .sort_unstable_by_key(|c| (std::cmp::Reverse(c.start_tick), c.seq));
+        }
     }
 
     fn check_end(&mut self) {

@@ -522,3 +522,44 @@ fn path_planning_learns_its_heuristic() {
     cache.clear();
     assert_eq!(cache.learned(), 0);
 }
+
+/// ELF's command queue runs the earliest `_tick` first (`engine/cmd.h:CmdBase::operator<`): a
+/// counter-attack issued by a hit at tick 15 still carries tick 15, so at tick 16 it runs (and
+/// strikes) before an order given at tick 16, which then replaces it. Decisions of tick 16 see
+/// the worker idle and win over its counter-attack.
+#[test]
+fn a_counter_attack_runs_before_the_next_ticks_orders() {
+    let spec = MapSpec::new(10, 10)
+        .unit(0, UnitType::Melee, 2.0, 2.0)
+        .unit(1, UnitType::Worker, 3.0, 2.0);
+    let mut g = game(&spec);
+    let (m, w) = (id(&g, 0, UnitType::Melee), id(&g, 1, UnitType::Worker));
+    g.issue(m, Order::Attack(w));
+    run(&mut g, 16); // ticks 0..=15: the blow lands at 15, the worker hits back from 16
+    assert_eq!(hp(&g, w), Some(35));
+    assert!(g.unit(w).unwrap().is_idle());
+    g.issue(w, Order::Move(PointF::new(3.0, 6.0))); // a decision at tick 16
+    run(&mut g, 1); // tick 16
+    assert_eq!(hp(&g, m), Some(99), "the counter-attack ran first");
+    assert_eq!(g.unit(w).unwrap().order_kind(), Some(OrderKind::Move));
+    run(&mut g, 20);
+    assert_eq!(hp(&g, m), Some(99), "and was replaced by the move");
+    assert!(g.unit(w).unwrap().pos.y > 3.5);
+}
+
+/// Resource fields give no sight (`engine/player.cc:ComputeFOW` skips RESOURCE units): an enemy
+/// on the cell of an unwatched own resource field stays hidden.
+#[test]
+fn resource_fields_give_no_sight() {
+    let spec = MapSpec::new(20, 20)
+        .unit(0, UnitType::Resource, 1.6, 1.6)
+        .unit(1, UnitType::Worker, 2.4, 2.4) // same cell (2, 2)
+        .unit(0, UnitType::Base, 17.0, 17.0)
+        .unit(1, UnitType::Base, 17.0, 2.0);
+    let g = game(&spec);
+    let enemy = g.unit(id(&g, 1, UnitType::Worker)).unwrap();
+    assert!(!g.sees(0, enemy));
+    assert!(!g.players[0].fog.visible[g.map.loc(elf::geom::Coord::new(2, 2))]);
+    // Its own base's sight still works.
+    assert!(g.players[0].fog.visible[g.map.loc(elf::geom::Coord::new(17, 13))]);
+}

@@ -5,9 +5,10 @@
 //!
 //! Targets of the issue: `hitandrun` beats `simple` in 68–88% (ELF: 78% over 500 games, both
 //! acting every tick), `hitandrun` beats `random` in at least 80%, `simple` beats `random` in
-//! at least 80%. The last one is not reached by the ELF-faithful `simple` (77/100, see the
-//! README): its test asserts the measured level with slack instead of the target, so that a
-//! regression still fails it.
+//! at least 80%. The last one is not reached by the ELF-faithful `simple`: 77/100 (385/500),
+//! unchanged by the fidelity fixes of session 3 (counter-attack queue order, resource fields
+//! without sight; see the README for what is left and why). Its test asserts the measured level
+//! with slack (75%) instead of the 80% target, so that a regression still fails it.
 
 use elf::bots::BotKind;
 use elf::game::Outcome;
@@ -89,7 +90,7 @@ fn rule_based_bots_beat_random() {
         hitandrun.rate() >= 0.80,
         "hitandrun vs random: {hitandrun:?}"
     );
-    // Target 0.80, measured 0.77: see the module doc.
+    // Target 0.80, not reached: measured 0.77 (see the module doc).
     assert!(simple.rate() >= 0.75, "simple vs random: {simple:?}");
     assert!(simple.wins > 4 * simple.losses, "{simple:?}");
     assert!(hitandrun.wins > 4 * hitandrun.losses, "{hitandrun:?}");
