@@ -78,6 +78,11 @@ pub struct OracleHyper {
     pub stoch: i64,
     /// Minimum standard deviation of prior and posterior (0.1, PlaNet).
     pub min_std: f64,
+    /// Minimum standard deviation of the Gaussian decoder, per normalised observation element
+    /// (ours: e^-5 = 0.0067). On the lava maze the observation NLL spikes (to 2e5 and more) when
+    /// the agent first survives long; a floor of 0.1 made the spike smaller but changed neither
+    /// the spike's timing nor the run's lava cost (3 839 against 3 853 over 8 192 steps).
+    pub obs_min_std: f64,
     /// VQ codebook entries K (ours: 256; the paper names K but not its value) and beta_vq (0.05).
     pub codebook: i64,
     pub beta_vq: f64,
@@ -197,6 +202,7 @@ impl Default for OracleHyper {
             deter: 200,
             stoch: 32,
             min_std: 0.1,
+            obs_min_std: (-5.0f64).exp(),
             codebook: 256,
             beta_vq: 0.05,
             vq_restart_after: 50,
@@ -283,7 +289,7 @@ impl OracleHyper {
 
     /// Refuse values outside their ranges.
     pub fn validate(&self) -> Result<(), LearnError> {
-        let checks: [(bool, &str); 16] = [
+        let checks: [(bool, &str); 17] = [
             (self.batch_size > 0, "batch_size must be at least 1"),
             (self.seq_len >= 2, "seq_len must be at least 2"),
             (self.latent_leaps > 0, "latent_leaps must be at least 1"),
@@ -308,6 +314,10 @@ impl OracleHyper {
                 "atoms >= 2 and v_max > v_min",
             ),
             (self.n_step >= 1, "n_step must be at least 1"),
+            (
+                self.min_std > 0.0 && self.obs_min_std > 0.0,
+                "min_std and obs_min_std must be positive",
+            ),
             (self.collect_steps > 0, "collect_steps must be at least 1"),
             (self.swa_cycle > 0, "swa_cycle must be at least 1"),
             (

@@ -179,7 +179,7 @@ impl WorldModel {
             prior: mlp(p / "prior", h.deter, w, 2 * h.stoch),
             post: mlp(p / "post", h.deter + w, w, 2 * h.stoch),
             codebook: Codebook::new(&(p / "vq"), h.codebook, h.stoch),
-            dec: ObsDecoder::new(&(p / "dec"), spec, feat, w, c0),
+            dec: ObsDecoder::new(&(p / "dec"), spec, feat, w, c0, h.obs_min_std),
             reward: mlp(p / "reward", feat, w, 2 * l),
             done: mlp(p / "done", feat, w, l),
             cost: mlp(p / "cost", feat, w, 2),

@@ -152,10 +152,22 @@ pub struct ObsDecoder {
     deconvs: Vec<nn::ConvTranspose2D>,
     vec_head: Option<nn::Sequential>,
     channels: i64,
+    /// Log-std bounds of every element: `[ln(obs_min_std), 2]`.
+    logstd_min: f64,
 }
 
+/// The largest log-std the decoder may predict (std e^2, far wider than any normalised input).
+const LOGSTD_MAX: f64 = 2.0;
+
 impl ObsDecoder {
-    pub fn new(p: &nn::Path<'_>, spec: &EnvSpec, feat: i64, width: i64, c0: i64) -> ObsDecoder {
+    pub fn new(
+        p: &nn::Path<'_>,
+        spec: &EnvSpec,
+        feat: i64,
+        width: i64,
+        c0: i64,
+        min_std: f64,
+    ) -> ObsDecoder {
         let ps = &spec.planes;
         let (h, w, c) = (ps.height as i64, ps.width as i64, ps.channels as i64);
         let has_planes = !ps.is_empty();
@@ -187,6 +199,7 @@ impl ObsDecoder {
             deconvs,
             vec_head,
             channels: c,
+            logstd_min: min_std.ln(),
         }
     }
 
@@ -202,14 +215,14 @@ impl ObsDecoder {
             x = x.apply(&self.deconvs[0]).elu().apply(&self.deconvs[1]);
             let parts = x.split(self.channels, 1);
             pm = Some(parts[0].shallow_clone());
-            ps = Some(parts[1].clamp(-5.0, 2.0));
+            ps = Some(parts[1].clamp(self.logstd_min, LOGSTD_MAX));
         }
         let (mut vm, mut vs) = (None, None);
         if let Some(head) = &self.vec_head {
             let y = head.forward(feat);
             let parts = y.chunk(2, 1);
             vm = Some(parts[0].shallow_clone());
-            vs = Some(parts[1].clamp(-5.0, 2.0));
+            vs = Some(parts[1].clamp(self.logstd_min, LOGSTD_MAX));
         }
         Decoded {
             planes_mean: pm,
