@@ -49,7 +49,12 @@ fn preset(algo: Algo) -> serde_json::Map<String, Value> {
         // Not yet enough: on 12x11 against random, 1e5-step runs with these settings swing
         // between ~25% and ~58% wins from one checkpoint to the next, the greedy policy
         // drifting towards hoarding gold (cursor moves), where more actions are legal and so
-        // the max over next actions is biased higher.
+        // the max over next actions is biased higher. What fixed it (session 3) was the
+        // decision interval, not these settings: through `bot-host train --option
+        // frame_skip=40` (this example keeps the bridge's 10), with the target copied every
+        // 1000 env steps and 30% exploration, two 6e4-step seeds beat random 334/400 and
+        // 323/400 (random vs random: 230/400); the same settings at frame_skip 10 won 199/400.
+        // The README's "Training" section has the command.
         Algo::Dqn => json!({
             "learning_rate": 2.5e-4,
             "batch_size": 128,
