@@ -477,3 +477,17 @@ fn skip_busy_makes_a_step_last_until_the_next_decision() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `skip_busy` with no host slot (bots against bots) keeps one cycle per step.
+#[test]
+fn skip_busy_without_host_slots_keeps_a_cycle_per_step() {
+    let cfg = r#"{"players":["passive","passive"],"options":{"max_cycles":30,"skip_busy":true}}"#;
+    let mut pool = DirectPool::<MicroRts>::new(cfg, 1).unwrap();
+    pool.reset(&[0], &[0]).unwrap();
+    for _ in 0..29 {
+        pool.step(&[0], &[]).unwrap();
+        assert_eq!(pool.terminated[0], 0);
+    }
+    pool.step(&[0], &[]).unwrap();
+    assert_eq!(pool.terminated[0], 1, "the 30th step reaches max_cycles");
+}

@@ -52,10 +52,11 @@ impl MicroRts {
 
     /// One step in native mode: one cycle with the host's `actions`, then, with `skip_busy`,
     /// more cycles with host orders of NONE (the bots still decide) until a host unit can be
-    /// given something else or the game ends. Events and costs add up over the cycles.
+    /// given something else or the game ends. Events and costs add up over the cycles. A
+    /// line-up without host slots (bots only) keeps one cycle per step.
     pub(super) fn native_step(&mut self, e: usize, actions: &[i32], out: &mut EnvOut<'_>) {
         self.native_cycle(e, actions, out);
-        if !self.opts.skip_busy {
+        if !self.opts.skip_busy || self.host_slots.is_empty() {
             return;
         }
         let none = std::mem::take(&mut self.none_actions);
