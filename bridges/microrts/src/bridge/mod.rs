@@ -1,5 +1,6 @@
 //! The `Bridge` adapter: a thin layer over the engine (`state`), the bots and the socket
-//! server. Native mode steps `GameState` one cycle per step; serve mode (option `serve`)
+//! server. Native mode steps `GameState` one cycle per step (with `skip_busy`, on to the next
+//! cycle in which a host unit can be ordered); serve mode (option `serve`)
 //! plays one game at a time inside the real engine (`served.rs`).
 
 mod native;
