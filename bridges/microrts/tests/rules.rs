@@ -333,17 +333,28 @@ fn scripted_bots_beat_random_and_the_best_beats_workerrush() {
     assert!(w > l, "defender vs workerrush: {w} wins {l} losses");
 }
 
-#[test]
-fn max_cycles_ends_in_a_draw() {
-    let cfg = r#"{"players":["passive","passive"],"options":{"max_cycles":30}}"#;
-    let mut pool = DirectPool::<MicroRts>::new(cfg, 1).unwrap();
+/// A passive-vs-passive game with `max_cycles` 30 (plus `extra` options), stepped until the
+/// step that ends it, which must be the 30th.
+fn play_to_max_cycles(extra: &str) -> DirectPool<MicroRts> {
+    let cfg =
+        format!(r#"{{"players":["passive","passive"],"options":{{"max_cycles":30{extra}}}}}"#);
+    let mut pool = DirectPool::<MicroRts>::new(&cfg, 1).unwrap();
     pool.reset(&[0], &[0]).unwrap();
     for _ in 0..29 {
         pool.step(&[0], &[]).unwrap();
-        assert_eq!(pool.terminated[0], 0);
+        assert_eq!(pool.terminated[0], 0, "{cfg}");
     }
     pool.step(&[0], &[]).unwrap();
-    assert_eq!(pool.terminated[0], 1);
+    assert_eq!(
+        pool.terminated[0], 1,
+        "{cfg}: the 30th step reaches max_cycles"
+    );
+    pool
+}
+
+#[test]
+fn max_cycles_ends_in_a_draw() {
+    let mut pool = play_to_max_cycles("");
     let over = pool
         .env_events(0)
         .iter()
@@ -481,13 +492,5 @@ fn skip_busy_makes_a_step_last_until_the_next_decision() {
 /// `skip_busy` with no host slot (bots against bots) keeps one cycle per step.
 #[test]
 fn skip_busy_without_host_slots_keeps_a_cycle_per_step() {
-    let cfg = r#"{"players":["passive","passive"],"options":{"max_cycles":30,"skip_busy":true}}"#;
-    let mut pool = DirectPool::<MicroRts>::new(cfg, 1).unwrap();
-    pool.reset(&[0], &[0]).unwrap();
-    for _ in 0..29 {
-        pool.step(&[0], &[]).unwrap();
-        assert_eq!(pool.terminated[0], 0);
-    }
-    pool.step(&[0], &[]).unwrap();
-    assert_eq!(pool.terminated[0], 1, "the 30th step reaches max_cycles");
+    play_to_max_cycles(r#","skip_busy":true"#);
 }
