@@ -51,12 +51,23 @@ fn random_replay(h: &OracleHyper, steps: usize) -> (SeqReplay, bot_host_sdk::Env
     (r, spec)
 }
 
+/// These tests seed libtorch's one global generator. Run in parallel they would draw from each
+/// other's streams (the round trip then saw its learner and its loaded agent sample different
+/// latents), so each holds this lock for its whole run.
+static TORCH_RNG: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn seeded(seed: i64) -> std::sync::MutexGuard<'static, ()> {
+    let guard = TORCH_RNG.lock().unwrap_or_else(|e| e.into_inner());
+    tch::manual_seed(seed);
+    guard
+}
+
 /// Protects the world model's training: on one fixed batch of real sequences the joint loss
 /// (observation, reward, end, KL with free nats, VQ, cost) falls well below its start, with
 /// the paper's optimiser (AdamW, AGC, clipping, SWA schedule) doing the updates.
 #[test]
 fn world_model_loss_falls_on_a_fixed_dataset() {
-    tch::manual_seed(1);
+    let _rng = seeded(1);
     let h = hyper();
     let (replay, spec) = random_replay(&h, 300);
     let batch = replay.sample(8, h.seq_len, &mut Rng::seed(2), Device::Cpu);
@@ -91,7 +102,7 @@ fn world_model_loss_falls_on_a_fixed_dataset() {
 /// every member to a finite loss.
 #[test]
 fn imagination_has_the_right_shapes_and_stays_finite() {
-    tch::manual_seed(3);
+    let _rng = seeded(3);
     let h = hyper();
     let (replay, spec) = random_replay(&h, 100);
     let batch = replay.sample(4, h.seq_len, &mut Rng::seed(4), Device::Cpu);
@@ -151,7 +162,7 @@ fn ctx(total: u64) -> Ctx {
 /// of another algorithm is refused with a clear error.
 #[test]
 fn loaded_agent_decides_like_the_learner_that_saved_it() {
-    tch::manual_seed(7);
+    let _rng = seeded(7);
     let mut o = corridor::small();
     o.insert("learning_starts".into(), json!(60));
     o.insert("play_epsilon".into(), json!(0.0));
@@ -212,7 +223,7 @@ fn loaded_agent_decides_like_the_learner_that_saved_it() {
 fn per_cell_actions_are_legal_and_train() {
     use bot_host_policy::{Agent, Batch, PlanesRef};
     use bot_host_sdk::spec::*;
-    tch::manual_seed(11);
+    let _rng = seeded(11);
     let (hh, ww) = (3usize, 4usize);
     let spec = EnvSpec {
         name: "grid".into(),
