@@ -14,6 +14,13 @@ fn train(out: &Path, args: &[&str]) -> Output {
     run(&a)
 }
 
+/// `bot-host play --agent AGENT ARGS`.
+fn play(agent: &Path, args: &[&str]) -> Output {
+    let mut a = vec!["play", "--agent", agent.to_str().unwrap()];
+    a.extend_from_slice(args);
+    run(&a)
+}
+
 #[test]
 fn a_short_ppo_run_writes_its_folder_and_its_checkpoint_plays() {
     let dir = scratch("train-ppo");
@@ -68,57 +75,50 @@ fn a_short_ppo_run_writes_its_folder_and_its_checkpoint_plays() {
             || s["energy_method"].as_str().unwrap().contains("cpu-time"),
         "{s}"
     );
-    let o = run(&[
-        "play",
-        "--plugin",
-        "linewars",
-        "--map",
-        "12x11",
-        "--agent",
-        out.to_str().unwrap(),
-        "--opponent",
-        "expert",
-        "--episodes",
-        "2",
-        "--json",
-    ]);
+    let o = play(
+        &out,
+        &[
+            "--plugin",
+            "linewars",
+            "--map",
+            "12x11",
+            "--opponent",
+            "expert",
+            "--episodes",
+            "2",
+            "--json",
+        ],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(summary(&o)["episodes"], 2);
 
     // `--greedy` reaches the checkpoint agent, and its games are reproducible.
     let greedy = || {
-        let o = run(&[
-            "play",
-            "--plugin",
-            "linewars",
-            "--map",
-            "12x11",
-            "--agent",
-            out.to_str().unwrap(),
-            "--opponent",
-            "expert",
-            "--episodes",
-            "2",
-            "--greedy",
-            "--csv",
-            dir.join("greedy.csv").to_str().unwrap(),
-        ]);
+        let o = play(
+            &out,
+            &[
+                "--plugin",
+                "linewars",
+                "--map",
+                "12x11",
+                "--opponent",
+                "expert",
+                "--episodes",
+                "2",
+                "--greedy",
+                "--csv",
+                dir.join("greedy.csv").to_str().unwrap(),
+            ],
+        );
         assert!(o.status.success(), "{}", stderr(&o));
         std::fs::read_to_string(dir.join("greedy.csv")).unwrap()
     };
     assert_eq!(greedy(), greedy());
 
-    let o = run(&[
-        "play",
-        "--plugin",
-        "linewars",
-        "--map",
-        "22x22",
-        "--agent",
-        out.to_str().unwrap(),
-        "--episodes",
-        "1",
-    ]);
+    let o = play(
+        &out,
+        &["--plugin", "linewars", "--map", "22x22", "--episodes", "1"],
+    );
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("was trained for"), "{}", stderr(&o));
 }
@@ -271,18 +271,18 @@ fn oracle_trains_through_the_same_run_folder_and_its_checkpoint_plays() {
         metrics.lines().next().unwrap().contains("wm_loss"),
         "{metrics}"
     );
-    let o = run(&[
-        "play",
-        "--plugin",
-        "deeprts",
-        "--scenario",
-        maze.to_str().unwrap(),
-        "--agent",
-        out.to_str().unwrap(),
-        "--episodes",
-        "2",
-        "--json",
-    ]);
+    let o = play(
+        &out,
+        &[
+            "--plugin",
+            "deeprts",
+            "--scenario",
+            maze.to_str().unwrap(),
+            "--episodes",
+            "2",
+            "--json",
+        ],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(summary(&o)["episodes"], 2);
 }

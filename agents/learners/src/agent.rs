@@ -100,6 +100,23 @@ pub struct LearnedAgent {
     nvec: Vec<u32>,
 }
 
+/// Refuses a checkpoint (read from `file`) whose EnvSpec fingerprint is not `spec`'s.
+pub fn ensure_trained_for(
+    ckpt: &Checkpoint,
+    file: &Path,
+    spec: &EnvSpec,
+) -> Result<(), LearnError> {
+    let fp = SpecFingerprint::of(spec);
+    if ckpt.meta.spec.hash != fp.hash {
+        return Err(LearnError::SpecMismatch {
+            path: file.display().to_string(),
+            trained: ckpt.meta.spec.to_string(),
+            env: fp.to_string(),
+        });
+    }
+    Ok(())
+}
+
 impl LearnedAgent {
     pub fn load(
         path: &Path,
@@ -118,14 +135,7 @@ impl LearnedAgent {
                 ),
             )
         })?;
-        let fp = SpecFingerprint::of(spec);
-        if ckpt.meta.spec.hash != fp.hash {
-            return Err(LearnError::SpecMismatch {
-                path: file.display().to_string(),
-                trained: ckpt.meta.spec.to_string(),
-                env: fp.to_string(),
-            });
-        }
+        ensure_trained_for(&ckpt, &file, spec)?;
         let vs = nn::VarStore::new(device);
         let hyper = &ckpt.meta.hyper;
         let policy = match algo {

@@ -11,8 +11,9 @@
 
 use std::path::Path;
 
+use bot_host_learners::agent::ensure_trained_for;
 use bot_host_learners::{LearnError, resolve_checkpoint};
-use bot_host_nn::checkpoint::{Checkpoint, SpecFingerprint};
+use bot_host_nn::checkpoint::Checkpoint;
 use bot_host_nn::obs::{ObsDims, ObsRows};
 use bot_host_policy::random::sample_legal;
 use bot_host_policy::{Agent, Batch};
@@ -88,14 +89,7 @@ impl OracleAgent {
                 ),
             });
         }
-        let fp = SpecFingerprint::of(spec);
-        if ckpt.meta.spec.hash != fp.hash {
-            return Err(LearnError::SpecMismatch {
-                path: file.display().to_string(),
-                trained: ckpt.meta.spec.to_string(),
-                env: fp.to_string(),
-            });
-        }
+        ensure_trained_for(&ckpt, &file, spec)?;
         let stored = ckpt.meta.hyper.as_object().cloned().unwrap_or_default();
         let h = OracleHyper::from_overrides(&stored).map_err(|e| LearnError::Run {
             path: file.display().to_string(),

@@ -3,7 +3,7 @@
 
 mod common;
 
-use bot_host_learners::{NoHooks, TrainConfig, evaluate};
+use bot_host_learners::{LearnError, NoHooks, TrainConfig, TrainSummary, evaluate};
 use bot_host_oracle::{Scheme, load_agent, train, train_scheme2};
 use bot_host_policy::{Agent, Batch, Random};
 use serde_json::json;
@@ -21,6 +21,21 @@ fn config(steps: u64, extra: serde_json::Value) -> TrainConfig {
         eval_every: steps / 4,
         resume: false,
     }
+}
+
+/// A scheme-1 run on `envs` corridors (7 cells) into `dir`.
+fn train_corridors(
+    envs: usize,
+    cfg: &TrainConfig,
+    dir: &std::path::Path,
+) -> Result<TrainSummary, LearnError> {
+    train(
+        common::corridors(1, envs, 7),
+        cfg,
+        Scheme::Concurrent,
+        dir,
+        &mut NoHooks,
+    )
 }
 
 /// An expert for scheme 2: always steps right (the corridor's best play).
@@ -51,14 +66,7 @@ fn trained_oracle_beats_random_on_the_corridor() {
     let dir = common::tmp("beats-random");
     let extra = std::env::var("ORACLE_TEST_HYPER").unwrap_or_else(|_| "{}".into());
     let cfg = config(8000, serde_json::from_str(&extra).unwrap());
-    let s = train(
-        common::corridors(1, 8, 7),
-        &cfg,
-        Scheme::Concurrent,
-        &dir,
-        &mut NoHooks,
-    )
-    .unwrap();
+    let s = train_corridors(8, &cfg, &dir).unwrap();
     assert_eq!(s.algorithm, "oracle");
     let spec = common::spec(7, 12);
     let mut agent = load_agent(&dir, &spec, Device::Cpu).unwrap();
@@ -116,29 +124,13 @@ fn scheme2_runs_its_phases_and_writes_the_run_folder() {
 fn bad_hyperparameters_are_refused_by_name() {
     let dir = common::tmp("bad-hyper");
     let cfg = config(100, json!({"latent_leap": 30}));
-    let e = train(
-        common::corridors(1, 2, 7),
-        &cfg,
-        Scheme::Concurrent,
-        &dir,
-        &mut NoHooks,
-    )
-    .unwrap_err()
-    .to_string();
+    let e = train_corridors(2, &cfg, &dir).unwrap_err().to_string();
     assert!(
         e.contains("latent_leap") && e.contains("latent_leaps"),
         "{e}"
     );
     let cfg = config(100, json!({"rho": 1.5}));
-    let e = train(
-        common::corridors(1, 2, 7),
-        &cfg,
-        Scheme::Concurrent,
-        &dir,
-        &mut NoHooks,
-    )
-    .unwrap_err()
-    .to_string();
+    let e = train_corridors(2, &cfg, &dir).unwrap_err().to_string();
     assert!(e.contains("rho"), "{e}");
     assert!(!dir.join("final.safetensors").exists());
     let _ = std::fs::remove_dir_all(&dir);
@@ -151,24 +143,10 @@ fn bad_hyperparameters_are_refused_by_name() {
 fn a_run_resumes_from_its_checkpoint() {
     let dir = common::tmp("resume");
     let cfg = config(240, json!({"learning_starts": 100}));
-    let first = train(
-        common::corridors(1, 4, 7),
-        &cfg,
-        Scheme::Concurrent,
-        &dir,
-        &mut NoHooks,
-    )
-    .unwrap();
+    let first = train_corridors(4, &cfg, &dir).unwrap();
     let mut more = config(400, json!({"learning_starts": 100}));
     more.resume = true;
-    let s = train(
-        common::corridors(1, 4, 7),
-        &more,
-        Scheme::Concurrent,
-        &dir,
-        &mut NoHooks,
-    )
-    .unwrap();
+    let s = train_corridors(4, &more, &dir).unwrap();
     assert_eq!(s.resumed_from, Some(first.last.env_steps));
     assert!(s.last.env_steps >= 400 && s.last.updates > first.last.updates);
     std::fs::remove_dir_all(&dir).unwrap();
