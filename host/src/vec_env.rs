@@ -4,17 +4,19 @@
 //! a terminal step the observation is already the next episode's first (Gymnasium's same-step
 //! auto-reset), while rewards, costs and flags are the finished episode's last.
 //!
-//! Without a scenario the pool auto-resets itself. With a Lua scenario ([`PoolVecEnv::with_scenario`])
-//! its hooks run after every bridge step, before the step is recorded (so shaped rewards,
-//! costs and a `terminate` hook are what the learner sees), and this type resets the finished
-//! envs itself: the pool runs without auto-reset so that a scenario can end an episode.
+//! The pool runs without auto-reset: this type resets the finished envs itself through a
+//! [`Turnover`], which keeps the observation each truncated episode ended on (for the learners'
+//! bootstrapping, [`VecEnv::finals`]) and continues the pool's own seed chain. With a Lua
+//! scenario ([`PoolVecEnv::with_scenario`]) its hooks run after every bridge step, before the
+//! step is recorded (so shaped rewards, costs and a `terminate` hook are what the learner
+//! sees), and its `on_reset` runs for every env reset.
 
 use std::sync::Arc;
 
 use bot_host_policy::vec_env::RowBook;
-use bot_host_policy::{Batch, RowOutcome, VecEnv};
+use bot_host_policy::{Batch, Finals, RowOutcome, StepOutputs, Turnover, VecEnv};
 use bot_host_scenario::Scenario;
-use bot_host_sdk::{BridgeError, EnvSpec, rng::mix_seed};
+use bot_host_sdk::{BridgeError, EnvSpec};
 
 use crate::plugin::{Plugin, Pool, PoolError};
 use crate::scenario::{after_step, drain_log};
@@ -23,22 +25,15 @@ use crate::scenario::{after_step, drain_log};
 pub struct PoolVecEnv {
     pool: Pool,
     book: RowBook,
+    turnover: Turnover,
     scenario: Option<ScenarioRun>,
 }
 
-/// A scenario bound to the pool, and what resetting its envs by hand needs.
+/// A scenario bound to the pool, with the step count of each env's current episode.
 #[derive(Debug)]
 struct ScenarioRun {
     scenario: Scenario,
-    /// Steps of each env's current episode.
     steps: Vec<u64>,
-    /// Seed of each env's current episode; the next one is derived from it.
-    seeds: Vec<u64>,
-    done_ids: Vec<u32>,
-    done_seeds: Vec<u64>,
-    /// The finished envs' last rewards, costs and flags, kept across their reset.
-    kept: Vec<(f32, f32)>,
-    kept_flags: Vec<(u8, u8)>,
 }
 
 impl PoolVecEnv {
@@ -49,18 +44,8 @@ impl PoolVecEnv {
         options: &serde_json::Value,
         num_envs: usize,
     ) -> Result<PoolVecEnv, PoolError> {
-        let config = serde_json::json!({
-            "players": players,
-            "auto_reset": true,
-            "options": options,
-        });
-        let pool = Pool::create(plugin, &config, num_envs)?;
-        let book = RowBook::new(pool.spec(), num_envs);
-        Ok(PoolVecEnv {
-            pool,
-            book,
-            scenario: None,
-        })
+        let pool = create_pool(plugin, players, options, num_envs)?;
+        Ok(PoolVecEnv::over(pool, num_envs, None))
     }
 
     /// As [`PoolVecEnv::new`], with `scenario` (already configured by its `on_init`) applied
@@ -72,79 +57,68 @@ impl PoolVecEnv {
         num_envs: usize,
         mut scenario: Scenario,
     ) -> anyhow::Result<PoolVecEnv> {
-        let config = serde_json::json!({
-            "players": players,
-            "auto_reset": false,
-            "options": options,
-        });
-        let pool = Pool::create(plugin, &config, num_envs)?;
+        let pool = create_pool(plugin, players, options, num_envs)?;
         scenario.bind(pool.spec(), num_envs)?;
+        let run = ScenarioRun {
+            scenario,
+            steps: vec![0; num_envs],
+        };
+        Ok(PoolVecEnv::over(pool, num_envs, Some(run)))
+    }
+
+    fn over(pool: Pool, num_envs: usize, scenario: Option<ScenarioRun>) -> PoolVecEnv {
         let book = RowBook::new(pool.spec(), num_envs);
-        Ok(PoolVecEnv {
+        let turnover = Turnover::new(num_envs, pool.spec().host_slots());
+        PoolVecEnv {
             pool,
             book,
-            scenario: Some(ScenarioRun {
-                scenario,
-                steps: vec![0; num_envs],
-                seeds: vec![0; num_envs],
-                done_ids: Vec::with_capacity(num_envs),
-                done_seeds: Vec::with_capacity(num_envs),
-                kept: Vec::new(),
-                kept_flags: Vec::with_capacity(num_envs),
-            }),
-        })
+            turnover,
+            scenario,
+        }
+    }
+
+    /// Reset the envs whose episode ended on the last step, keeping that step's outputs.
+    fn turn_over(&mut self) -> Result<(), BridgeError> {
+        let b = &self.pool.buffers;
+        let batch = self.pool.batch();
+        let (ids, seeds) =
+            self.turnover
+                .finish(&batch, &b.terminated, &b.truncated, &b.reward, &b.cost);
+        if ids.is_empty() {
+            return Ok(());
+        }
+        self.pool.reset(ids, seeds).map_err(bridge_error)?;
+        if let Some(run) = &mut self.scenario {
+            for (&e, &seed) in ids.iter().zip(seeds) {
+                run.steps[e as usize] = 0;
+                run.scenario
+                    .on_reset(e as usize, seed)
+                    .map_err(|err| BridgeError(format!("scenario: on_reset: {err}")))?;
+            }
+        }
+        let b = &mut self.pool.buffers;
+        self.turnover.restore(StepOutputs {
+            reward: &mut b.reward,
+            cost: &mut b.cost,
+            terminated: &mut b.terminated,
+            truncated: &mut b.truncated,
+        });
+        Ok(())
     }
 }
 
-impl ScenarioRun {
-    /// The hooks of every env's step, then a reset of the envs whose episode ended that keeps
-    /// their last rewards, costs and flags.
-    fn after_step(&mut self, pool: &mut Pool, book: &mut RowBook) -> Result<(), BridgeError> {
-        let slots = pool.spec().host_slots();
-        self.done_ids.clear();
-        self.done_seeds.clear();
-        for env in 0..book.ids().len() {
-            self.steps[env] += 1;
-            after_step(&mut self.scenario, pool, env, self.steps[env])
-                .map_err(|e| BridgeError(format!("scenario: {e}")))?;
-            drain_log(&mut self.scenario);
-            let b = &pool.buffers;
-            book.record(env, b.is_done(env), b.env_events(env));
-            if b.is_done(env) {
-                self.seeds[env] = mix_seed(self.seeds[env] ^ 0x4550_4953);
-                self.done_ids.push(env as u32);
-                self.done_seeds.push(self.seeds[env]);
-            }
-        }
-        if self.done_ids.is_empty() {
-            return Ok(());
-        }
-        let b = &pool.buffers;
-        self.kept.clear();
-        self.kept_flags.clear();
-        for &e in &self.done_ids {
-            let e = e as usize;
-            self.kept_flags.push((b.terminated[e], b.truncated[e]));
-            for r in e * slots..(e + 1) * slots {
-                self.kept.push((b.reward[r], b.cost[r]));
-            }
-        }
-        pool.reset(&self.done_ids, &self.done_seeds)
-            .map_err(bridge_error)?;
-        let b = &mut pool.buffers;
-        for (i, &e) in self.done_ids.iter().enumerate() {
-            let e = e as usize;
-            (b.terminated[e], b.truncated[e]) = self.kept_flags[i];
-            for (k, r) in (e * slots..(e + 1) * slots).enumerate() {
-                (b.reward[r], b.cost[r]) = self.kept[i * slots + k];
-            }
-            self.steps[e] = 0;
-            self.scenario
-                .on_reset(e, self.done_seeds[i])
-                .map_err(|err| BridgeError(format!("scenario: on_reset: {err}")))?;
-        }
-        Ok(())
-    }
+fn create_pool(
+    plugin: &Arc<Plugin>,
+    players: &[String],
+    options: &serde_json::Value,
+    num_envs: usize,
+) -> Result<Pool, PoolError> {
+    let config = serde_json::json!({
+        "players": players,
+        "auto_reset": false,
+        "options": options,
+    });
+    Pool::create(plugin, &config, num_envs)
 }
 
 fn bridge_error(e: PoolError) -> BridgeError {
@@ -165,10 +139,10 @@ impl VecEnv for PoolVecEnv {
         self.pool
             .reset(self.book.ids(), &seeds)
             .map_err(bridge_error)?;
+        self.turnover.started(&seeds);
         if let Some(run) = &mut self.scenario {
             for (env, &s) in seeds.iter().enumerate() {
                 run.steps[env] = 0;
-                run.seeds[env] = s;
                 run.scenario
                     .on_reset(env, s)
                     .map_err(|e| BridgeError(format!("scenario: on_reset: {e}")))?;
@@ -181,14 +155,17 @@ impl VecEnv for PoolVecEnv {
         self.pool
             .step(self.book.ids(), actions)
             .map_err(bridge_error)?;
-        if let Some(run) = &mut self.scenario {
-            return run.after_step(&mut self.pool, &mut self.book);
-        }
-        let b = &self.pool.buffers;
         for env in 0..self.book.ids().len() {
+            if let Some(run) = &mut self.scenario {
+                run.steps[env] += 1;
+                after_step(&mut run.scenario, &mut self.pool, env, run.steps[env])
+                    .map_err(|e| BridgeError(format!("scenario: {e}")))?;
+                drain_log(&mut run.scenario);
+            }
+            let b = &self.pool.buffers;
             self.book.record(env, b.is_done(env), b.env_events(env));
         }
-        Ok(())
+        self.turn_over()
     }
 
     fn batch(&self) -> Batch<'_> {
@@ -211,5 +188,9 @@ impl VecEnv for PoolVecEnv {
 
     fn outcome(&self, row: usize) -> RowOutcome {
         self.book.outcome(row)
+    }
+
+    fn finals(&self) -> Option<Finals<'_>> {
+        self.turnover.finals(self.pool.spec())
     }
 }

@@ -7,10 +7,12 @@
 //! may depend on a bridge, tch or the host.
 
 pub mod random;
+pub mod turnover;
 pub mod vec_env;
 
 pub use bot_host_sdk::EnvSpec;
 pub use random::{Random, Uniform};
+pub use turnover::{Finals, StepOutputs, Turnover};
 pub use vec_env::{DirectVecEnv, RowOutcome, VecEnv};
 
 /// Observation planes of a batch, in the dtype the spec declares.

@@ -6,6 +6,7 @@
 
 use bot_host_sdk::{Bridge, BridgeError, DirectPool, Dtype, EnvSpec, event_kind, rng::mix_seed};
 
+use crate::turnover::{Finals, StepOutputs, Turnover};
 use crate::{Batch, PlanesRef};
 
 /// How an episode ended for one row, reported on the step where it ended.
@@ -40,7 +41,9 @@ pub fn winner(events: &[bot_host_sdk::Event]) -> Option<i32> {
 }
 
 /// A vector of environments that reset themselves when an episode ends (Gymnasium's
-/// same-step auto-reset: after a terminal step the observation is the next episode's first).
+/// same-step auto-reset: after a terminal step the observation is the next episode's first,
+/// and the observation a truncated episode ended on is kept aside, see
+/// [`VecEnv::finals`]).
 pub trait VecEnv {
     fn spec(&self) -> &EnvSpec;
 
@@ -65,6 +68,14 @@ pub trait VecEnv {
 
     /// How row `row`'s episode ended, if it ended on the last step.
     fn outcome(&self, row: usize) -> RowOutcome;
+
+    /// The observations the episodes truncated on the last step ended on (Gymnasium's
+    /// `final_observation`), for bootstrapping past the cut. `None` when no episode was
+    /// truncated, or when this vector env cannot keep them (learners then treat the cut as
+    /// an end).
+    fn finals(&self) -> Option<Finals<'_>> {
+        None
+    }
 }
 
 /// The bookkeeping every [`VecEnv`] over a pool shares: the env ids, the game seat of each
@@ -125,11 +136,14 @@ impl RowBook {
     }
 }
 
-/// A [`VecEnv`] over an in-process [`DirectPool`] (auto-reset on), for tests and benchmarks.
+/// A [`VecEnv`] over an in-process [`DirectPool`], for tests and benchmarks. The pool runs
+/// without auto-reset; finished envs are reset by a [`Turnover`], which keeps the final
+/// observations of truncated episodes.
 #[derive(Debug)]
 pub struct DirectVecEnv<B> {
     pool: DirectPool<B>,
     book: RowBook,
+    turnover: Turnover,
 }
 
 impl<B: Bridge> DirectVecEnv<B> {
@@ -141,16 +155,34 @@ impl<B: Bridge> DirectVecEnv<B> {
     ) -> Result<Self, BridgeError> {
         let config = serde_json::json!({
             "players": players,
-            "auto_reset": true,
+            "auto_reset": false,
             "options": options,
         });
         let pool = DirectPool::<B>::new(&config.to_string(), num_envs)?;
         let book = RowBook::new(pool.spec(), num_envs);
-        Ok(DirectVecEnv { pool, book })
+        let turnover = Turnover::new(num_envs, pool.spec().host_slots());
+        Ok(DirectVecEnv {
+            pool,
+            book,
+            turnover,
+        })
     }
 
     pub fn pool(&self) -> &DirectPool<B> {
         &self.pool
+    }
+}
+
+fn direct_batch<B: Bridge>(pool: &DirectPool<B>) -> Batch<'_> {
+    let planes = match pool.spec().planes.dtype {
+        Dtype::U8 => PlanesRef::U8(&pool.planes_u8),
+        Dtype::F32 => PlanesRef::F32(&pool.planes_f32),
+    };
+    Batch {
+        spec: pool.spec(),
+        planes,
+        vector: &pool.vector,
+        mask: &pool.mask,
     }
 }
 
@@ -165,7 +197,9 @@ impl<B: Bridge> VecEnv for DirectVecEnv<B> {
 
     fn reset(&mut self, seed: u64) -> Result<(), BridgeError> {
         let seeds = self.book.reset_seeds(seed);
-        self.pool.reset(self.book.ids(), &seeds)
+        self.pool.reset(self.book.ids(), &seeds)?;
+        self.turnover.started(&seeds);
+        Ok(())
     }
 
     fn step(&mut self, actions: &[i32]) -> Result<(), BridgeError> {
@@ -174,20 +208,27 @@ impl<B: Bridge> VecEnv for DirectVecEnv<B> {
             let done = self.pool.terminated[env] != 0 || self.pool.truncated[env] != 0;
             self.book.record(env, done, self.pool.env_events(env));
         }
+        let p = &self.pool;
+        let batch = direct_batch(p);
+        let (ids, seeds) =
+            self.turnover
+                .finish(&batch, &p.terminated, &p.truncated, &p.reward, &p.cost);
+        if ids.is_empty() {
+            return Ok(());
+        }
+        self.pool.reset(ids, seeds)?;
+        let p = &mut self.pool;
+        self.turnover.restore(StepOutputs {
+            reward: &mut p.reward,
+            cost: &mut p.cost,
+            terminated: &mut p.terminated,
+            truncated: &mut p.truncated,
+        });
         Ok(())
     }
 
     fn batch(&self) -> Batch<'_> {
-        let planes = match self.pool.spec().planes.dtype {
-            Dtype::U8 => PlanesRef::U8(&self.pool.planes_u8),
-            Dtype::F32 => PlanesRef::F32(&self.pool.planes_f32),
-        };
-        Batch {
-            spec: self.pool.spec(),
-            planes,
-            vector: &self.pool.vector,
-            mask: &self.pool.mask,
-        }
+        direct_batch(&self.pool)
     }
 
     fn rewards(&self) -> &[f32] {
@@ -208,5 +249,9 @@ impl<B: Bridge> VecEnv for DirectVecEnv<B> {
 
     fn outcome(&self, row: usize) -> RowOutcome {
         self.book.outcome(row)
+    }
+
+    fn finals(&self) -> Option<Finals<'_>> {
+        self.turnover.finals(self.pool.spec())
     }
 }
