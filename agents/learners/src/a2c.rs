@@ -120,7 +120,13 @@ impl Learner for A2c {
             self.opt.lr = ctx.remaining() * h.learning_rate;
         }
         // Rollout and n-step returns.
-        let ro = collect(&self.model, &mut self.workers, h.num_steps, ctx)?;
+        let ro = collect(
+            &self.model,
+            &mut self.workers,
+            h.num_steps,
+            h.gamma as f32,
+            ctx,
+        )?;
         let (adv, ret) = returns::gae(
             &ro.rewards,
             &ro.values,
@@ -189,5 +195,11 @@ impl Learner for A2c {
     fn greedy(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<i32> {
         let scores = crate::agent::policy_probs(&self.model, &rows.to_tensors(device));
         crate::agent::greedy(&scores, rows, &self.model.space)
+    }
+
+    #[cfg(test)]
+    fn value(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<f32> {
+        let _g = tch::no_grad_guard();
+        crate::onpolicy::to_host(&self.model.forward(&rows.to_tensors(device)).1)
     }
 }

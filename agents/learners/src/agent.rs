@@ -219,6 +219,16 @@ pub(crate) fn greedy(scores: &[f32], rows: &ObsRows, space: &ActionSpace) -> Vec
     out
 }
 
+/// The highest score of each of `rows` rows.
+#[cfg(test)]
+pub(crate) fn row_max(scores: &[f32], rows: usize) -> Vec<f32> {
+    let l = scores.len() / rows.max(1);
+    scores
+        .chunks(l.max(1))
+        .map(|c| c.iter().copied().fold(f32::NEG_INFINITY, f32::max))
+        .collect()
+}
+
 fn net_of(file: &Path, hyper: &serde_json::Value) -> Result<bot_host_nn::NetConfig, LearnError> {
     serde_json::from_value(hyper.clone()).map_err(|e| {
         LearnError::run(

@@ -298,6 +298,12 @@ impl Learner for Dqn {
         let scores = crate::agent::q_values(&self.q, None, &rows.to_tensors(device));
         crate::agent::greedy(&scores, rows, &self.q.space)
     }
+
+    #[cfg(test)]
+    fn value(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<f32> {
+        let scores = crate::agent::q_values(&self.q, None, &rows.to_tensors(device));
+        crate::agent::row_max(&scores, rows.rows)
+    }
 }
 
 #[cfg(test)]

@@ -24,6 +24,11 @@ pub struct StepOut {
     pub costs: Vec<f32>,
     /// 1.0 where the row's episode ended on this step (terminated or truncated).
     pub dones: Vec<f32>,
+    /// Rows whose episode was truncated on this step (ascending), and the observations those
+    /// episodes ended on, one row each: a learner bootstraps from them instead of treating
+    /// the cut as an end. Empty when the env cannot keep final observations.
+    pub truncated_rows: Vec<usize>,
+    pub final_obs: ObsRows,
     pub episodes: Vec<Episode>,
 }
 
@@ -34,6 +39,8 @@ impl StepOut {
             rewards: Vec::new(),
             costs: Vec::new(),
             dones: Vec::new(),
+            truncated_rows: Vec::new(),
+            final_obs: ObsRows::new(dims),
             episodes: Vec::new(),
         }
     }
@@ -87,6 +94,14 @@ impl EnvRunner {
         out.costs.extend_from_slice(&self.env.costs()[..self.rows]);
         out.dones.clear();
         out.episodes.clear();
+        out.truncated_rows.clear();
+        out.final_obs.clear();
+        if let Some(f) = self.env.finals() {
+            for (k, &r) in f.rows.iter().enumerate() {
+                out.truncated_rows.push(r);
+                out.final_obs.push_batch_row(&f.batch, k);
+            }
+        }
         for r in 0..self.rows {
             let (term, trunc) = self.env.done(r);
             let done = term || trunc;
@@ -164,6 +179,10 @@ pub struct Workers {
     pub rewards: Vec<f32>,
     pub costs: Vec<f32>,
     pub dones: Vec<f32>,
+    /// Rows truncated on the last step and the observations they ended on
+    /// ([`StepOut::truncated_rows`], with rows numbered across workers).
+    pub truncated_rows: Vec<usize>,
+    pub final_obs: ObsRows,
     /// Episodes that ended on the last step.
     pub episodes: Vec<Episode>,
 }
@@ -232,6 +251,8 @@ impl Workers {
             rewards: Vec::new(),
             costs: Vec::new(),
             dones: Vec::new(),
+            truncated_rows: Vec::new(),
+            final_obs: ObsRows::new(dims),
             episodes: Vec::new(),
         };
         all.exchange(|w, _, ex| Msg::Reset(worker_seed(seed, w), ex))?;
@@ -269,8 +290,11 @@ impl Workers {
         self.rewards.clear();
         self.costs.clear();
         self.dones.clear();
+        self.truncated_rows.clear();
+        self.final_obs.clear();
         self.episodes.clear();
         let mut first_err = None;
+        let mut offset = 0;
         for (i, w) in self.workers.iter_mut().enumerate() {
             let Ok((ex, r)) = w.rx.recv() else {
                 return Err(LearnError::Env(format!(
@@ -284,7 +308,11 @@ impl Workers {
             self.rewards.extend_from_slice(&ex.out.rewards);
             self.costs.extend_from_slice(&ex.out.costs);
             self.dones.extend_from_slice(&ex.out.dones);
+            self.truncated_rows
+                .extend(ex.out.truncated_rows.iter().map(|r| r + offset));
+            self.final_obs.extend(&ex.out.final_obs);
             self.episodes.extend_from_slice(&ex.out.episodes);
+            offset += w.rows;
             w.buf = Some(ex);
         }
         first_err.map_or(Ok(()), Err)

@@ -25,7 +25,7 @@ use tch::{Device, Kind, Tensor, nn};
 
 use crate::envs::{EnvRunner, StepOut, worker_seed};
 use crate::hyper::{check, merge};
-use crate::onpolicy::{act, to_host};
+use crate::onpolicy::{act, to_host, truncation_bootstrap};
 use crate::run::{Ctx, Learner};
 use crate::stats::Episode;
 use crate::{Algo, LearnError};
@@ -98,6 +98,9 @@ struct Unroll {
     actions: Vec<i32>,
     logp: Vec<f32>,
     rewards: Vec<f32>,
+    /// `discounting * V(final observation)` where a step truncated the row's episode, else
+    /// 0; added to the (clipped) reward, see [`truncation_bootstrap`].
+    bootstrap: Vec<f32>,
     costs: Vec<f32>,
     dones: Vec<f32>,
     episodes: Vec<Episode>,
@@ -163,16 +166,10 @@ impl Impala {
         let (tx, rx) = sync_channel(h.queue.max(1) * envs.len());
         let mut actors = Vec::new();
         for (w, env) in envs.into_iter().enumerate() {
-            let (tx, shared, spec, net, t) = (
-                tx.clone(),
-                shared.clone(),
-                spec.clone(),
-                h.net.clone(),
-                h.unroll_length,
-            );
+            let (tx, shared, spec, h) = (tx.clone(), shared.clone(), spec.clone(), h.clone());
             let join = std::thread::Builder::new()
                 .name(format!("impala-actor-{w}"))
-                .spawn(move || actor(env, &spec, &net, t, worker_seed(seed, w), &shared, &tx))
+                .spawn(move || actor(env, &spec, &h, worker_seed(seed, w), &shared, &tx))
                 .map_err(|e| LearnError::Env(format!("cannot start actor {w}: {e}")))?;
             actors.push(join);
         }
@@ -194,15 +191,15 @@ impl Impala {
 fn actor(
     env: Box<dyn VecEnv + Send>,
     spec: &EnvSpec,
-    net: &NetConfig,
-    unroll: usize,
+    h: &ImpalaHyper,
     seed: u64,
     shared: &Shared,
     tx: &SyncSender<Result<Unroll, String>>,
 ) {
+    let unroll = h.unroll_length;
     let run = || -> Result<(), String> {
         let vs = nn::VarStore::new(Device::Cpu);
-        let model = network(&vs, spec, net).map_err(|e| e.to_string())?;
+        let model = network(&vs, spec, &h.net).map_err(|e| e.to_string())?;
         let vars = vs.variables();
         let mut runner = EnvRunner::new(env);
         let rows = runner.rows();
@@ -233,6 +230,7 @@ fn actor(
                 actions: Vec::with_capacity(unroll * rows),
                 logp: Vec::with_capacity(unroll * rows),
                 rewards: Vec::with_capacity(unroll * rows),
+                bootstrap: Vec::with_capacity(unroll * rows),
                 costs: Vec::with_capacity(unroll * rows),
                 dones: Vec::with_capacity(unroll * rows),
                 episodes: Vec::new(),
@@ -242,7 +240,20 @@ fn actor(
                 runner.step(&a.actions, &mut out)?;
                 u.actions.extend_from_slice(&a.actions);
                 u.logp.extend_from_slice(&a.logp);
+                let at = u.bootstrap.len();
                 u.rewards.extend_from_slice(&out.rewards);
+                u.bootstrap.resize(at + rows, 0.0);
+                let discount = h.discounting as f32;
+                let boot = truncation_bootstrap(
+                    &model,
+                    &out.truncated_rows,
+                    &out.final_obs,
+                    discount,
+                    Device::Cpu,
+                );
+                for (r, b) in boot {
+                    u.bootstrap[at + r] = b;
+                }
                 u.costs.extend_from_slice(&out.costs);
                 u.dones.extend_from_slice(&out.dones);
                 u.episodes.extend_from_slice(&out.episodes);
@@ -300,11 +311,12 @@ impl Learner for Impala {
                 mu.extend_from_slice(&u.logp[s..e]);
                 for k in s..e {
                     let r = u.rewards[k];
-                    rewards.push(if h.reward_clipping {
+                    let r = if h.reward_clipping {
                         r.clamp(-1.0, 1.0)
                     } else {
                         r
-                    });
+                    };
+                    rewards.push(r + u.bootstrap[k]);
                     discounts.push(h.discounting as f32 * (1.0 - u.dones[k]));
                 }
             }
@@ -384,6 +396,12 @@ impl Learner for Impala {
     fn greedy(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<i32> {
         let scores = crate::agent::policy_probs(&self.model, &rows.to_tensors(device));
         crate::agent::greedy(&scores, rows, &self.model.space)
+    }
+
+    #[cfg(test)]
+    fn value(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<f32> {
+        let _g = tch::no_grad_guard();
+        crate::onpolicy::to_host(&self.model.forward(&rows.to_tensors(device)).1)
     }
 
     fn finish(&mut self) {

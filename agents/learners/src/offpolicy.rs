@@ -3,7 +3,7 @@
 //! schedule.
 
 use bot_host_nn::obs::{Obs, ObsDims, ObsRows};
-use bot_host_nn::replay::{NStep, Replay, Sample};
+use bot_host_nn::replay::{NStep, Replay, Sample, StepEnd};
 use bot_host_sdk::EnvSpec;
 use tch::{Device, Kind, Tensor};
 
@@ -42,7 +42,9 @@ impl Experience {
         }
     }
 
-    /// Step the workers with `actions` and store every row's transition.
+    /// Step the workers with `actions` and store every row's transition. A row whose episode
+    /// was truncated bootstraps from the observation it ended on (the workers' final
+    /// observations), not from the next episode's first.
     pub fn step(
         &mut self,
         workers: &mut Workers,
@@ -53,16 +55,21 @@ impl Experience {
         workers.step(actions)?;
         ctx.record(&workers.costs, &workers.episodes);
         let a = self.action_len;
+        let mut truncated = workers.truncated_rows.iter().enumerate().peekable();
         for r in 0..workers.rows {
-            let done = workers.dones[r] > 0.0;
+            let (end, next) = match truncated.next_if(|&(_, &t)| t == r) {
+                Some((k, _)) => (StepEnd::Truncated, (&workers.final_obs, k)),
+                None if workers.dones[r] > 0.0 => (StepEnd::Terminated, (&workers.obs, r)),
+                None => (StepEnd::Continues, (&workers.obs, r)),
+            };
             let act = &actions[r * a..(r + 1) * a];
             self.nstep.push(
                 r,
                 &self.prev,
                 act,
                 workers.rewards[r],
-                done,
-                &workers.obs,
+                end,
+                next,
                 &mut self.replay,
             );
         }

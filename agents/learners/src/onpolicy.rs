@@ -1,5 +1,6 @@
 //! What the on-policy learners (PPO, A2C) and IMPALA's actors share: acting with a masked
-//! policy on a batch of rows, and collecting a `T`-step rollout from the workers.
+//! policy on a batch of rows, bootstrapping past time limits, and collecting a `T`-step
+//! rollout from the workers.
 
 use bot_host_nn::dist::{MaskedCategorical, sample_row};
 use bot_host_nn::obs::{Obs, ObsRows};
@@ -53,6 +54,31 @@ pub(crate) fn act(model: &ActorCritic, rows: &ObsRows, obs: &Obs, rng: &mut Rng)
     }
 }
 
+/// `gamma * V(final observation)` for each row truncated on the last step (`rows[k]` ended
+/// on row `k` of `finals`), or nothing when no row was.
+///
+/// A truncated episode did not end: its return goes on past the cut. Adding this to the
+/// reward of the cut step, while the step still counts as an end for the rollout (nothing is
+/// carried across it), gives the target `r + gamma V(s_final)` of Pardo et al. (2018), the
+/// same fix as Stable-Baselines3's on-policy collection.
+pub(crate) fn truncation_bootstrap(
+    model: &ActorCritic,
+    rows: &[usize],
+    finals: &ObsRows,
+    gamma: f32,
+    device: tch::Device,
+) -> Vec<(usize, f32)> {
+    if rows.is_empty() {
+        return Vec::new();
+    }
+    let _g = tch::no_grad_guard();
+    let (_, v) = model.forward(&finals.to_tensors(device));
+    rows.iter()
+        .zip(to_host(&v))
+        .map(|(&r, v)| (r, gamma * v))
+        .collect()
+}
+
 /// `T` steps of every row, step-major (`index = t * rows + row`).
 pub(crate) struct Rollout {
     pub obs: Vec<Obs>,
@@ -72,11 +98,13 @@ impl Rollout {
     }
 }
 
-/// Run the policy for `steps` vector steps on every worker, counting them in `ctx`.
+/// Run the policy for `steps` vector steps on every worker, counting them in `ctx`. The
+/// rewards of steps that truncated an episode include [`truncation_bootstrap`].
 pub(crate) fn collect(
     model: &ActorCritic,
     workers: &mut Workers,
     steps: usize,
+    gamma: f32,
     ctx: &mut Ctx,
 ) -> Result<Rollout, LearnError> {
     let n = workers.rows;
@@ -98,7 +126,18 @@ pub(crate) fn collect(
         ro.actions.push(a.action_tensor);
         ro.logp.extend_from_slice(&a.logp);
         ro.values.extend_from_slice(&a.values);
+        let at = ro.rewards.len();
         ro.rewards.extend_from_slice(&workers.rewards);
+        let boot = truncation_bootstrap(
+            model,
+            &workers.truncated_rows,
+            &workers.final_obs,
+            gamma,
+            ctx.device,
+        );
+        for (r, b) in boot {
+            ro.rewards[at + r] += b;
+        }
         ro.dones.extend_from_slice(&workers.dones);
     }
     let _g = tch::no_grad_guard();

@@ -349,6 +349,14 @@ impl Learner for Rainbow {
         self.q.set_noise(true);
         crate::agent::greedy(&scores, rows, &self.q.space)
     }
+
+    #[cfg(test)]
+    fn value(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<f32> {
+        self.q.set_noise(false);
+        let scores = crate::agent::q_values(&self.q, Some(&self.z), &rows.to_tensors(device));
+        self.q.set_noise(true);
+        crate::agent::row_max(&scores, rows.rows)
+    }
 }
 
 #[cfg(test)]

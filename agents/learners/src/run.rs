@@ -134,6 +134,10 @@ pub trait Learner {
     /// agents to it).
     #[cfg(test)]
     fn greedy(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<i32>;
+    /// The network's value of each of `rows` (Q learners: the highest Q of the row; this
+    /// crate's tests read learned values from it).
+    #[cfg(test)]
+    fn value(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<f32>;
 }
 
 /// Run-wide counters and the learner's random stream.

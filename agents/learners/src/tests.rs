@@ -1,8 +1,10 @@
 //! Crate-internal tests: what a learner holds in memory and what `load_agent` rebuilds from its
-//! checkpoint must act the same.
+//! checkpoint must act the same; every learner bootstraps across time limits.
 
 #[path = "../tests/common/mod.rs"]
 mod corridor;
+#[path = "../tests/common/treadmill.rs"]
+mod treadmill;
 
 use bot_host_nn::checkpoint::SpecFingerprint;
 use bot_host_nn::obs::{ObsDims, ObsRows};
@@ -89,5 +91,75 @@ fn loaded_agents_act_like_the_learner_that_saved_them() {
         }
         learner.finish();
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
+
+/// The value each algorithm learns for the treadmill's one state after `steps` env steps.
+fn treadmill_value(algo: Algo, terminal: bool, steps: u64) -> f32 {
+    let mut hyper = corridor::small_net();
+    let extra = match algo {
+        Algo::Ppo => json!({"gamma": 0.8, "num_steps": 8, "learning_rate": 2.5e-3}),
+        Algo::A2c => json!({"gamma": 0.8, "learning_rate": 3e-3}),
+        Algo::Impala => json!({"discounting": 0.8, "unroll_length": 8, "batch_size": 4,
+                               "learning_rate": 2e-3}),
+        Algo::Dqn => json!({"gamma": 0.8, "learning_starts": 64, "buffer_size": 2000,
+                            "target_network_frequency": 50, "train_frequency": 1.0,
+                            "learning_rate": 1e-3, "batch_size": 32}),
+        Algo::Rainbow => json!({"gamma": 0.8, "n_step": 2, "learning_starts": 64,
+                                "buffer_size": 2000, "target_network_frequency": 50,
+                                "train_frequency": 2.0, "learning_rate": 2e-3, "batch_size": 32,
+                                "atoms": 21, "v_min": 0.0, "v_max": 8.0}),
+    };
+    hyper.extend(extra.as_object().unwrap().clone());
+    let envs = treadmill::treadmills(1, 4, terminal);
+    let spec = envs[0].spec().clone();
+    let mut learner = build(algo, envs, &spec, &hyper, 3, Device::Cpu).unwrap();
+    let mut ctx = Ctx {
+        env_steps: 0,
+        updates: 0,
+        total_steps: steps,
+        stats: EpisodeStats::default(),
+        rng: Rng::seed(2),
+        device: Device::Cpu,
+    };
+    while ctx.env_steps < steps {
+        learner.iterate(&mut ctx).unwrap();
+    }
+    let mut probe = treadmill::treadmills(1, 1, terminal).remove(0);
+    probe.reset(1).unwrap();
+    let mut obs = ObsRows::new(ObsDims::new(&spec));
+    obs.push_batch(&probe.batch(), 1);
+    let v = learner.value(&obs, Device::Cpu)[0];
+    learner.finish();
+    v
+}
+
+/// Protects bootstrapping across time limits (Pardo et al. 2018) in every learner: on the
+/// treadmill (reward 1 every step, episodes cut after 3 steps, an observation that never
+/// changes) with gamma 0.8, a cut reported as truncated must leave the learned value near
+/// `1 / (1 - 0.8) = 5`, while the same cut reported as terminated gives about 1.75 (the mean
+/// of `(1 - 0.8^k) / 0.2` over k = 1..3, what the on-policy returns estimate) to 2.14 (the
+/// fixed point of one-step Q targets over the three steps, `Q = (2 (1 + 0.8 Q) + 1) / 3`),
+/// plus the max-over-actions bias of the Q learners. Treating truncation as an end, as these
+/// learners did before, learns the second value for both.
+#[test]
+fn learners_bootstrap_across_truncation_but_not_termination() {
+    for algo in Algo::ALL {
+        let t = std::time::Instant::now();
+        let truncated = treadmill_value(algo, false, 3000);
+        let terminated = treadmill_value(algo, true, 3000);
+        eprintln!(
+            "{algo}: value {truncated:.2} when cut by truncation, {terminated:.2} by termination \
+             ({:.1}s)",
+            t.elapsed().as_secs_f64()
+        );
+        assert!(
+            (3.8..=6.2).contains(&truncated),
+            "{algo}: truncated value {truncated}"
+        );
+        assert!(
+            (1.2..=3.0).contains(&terminated),
+            "{algo}: terminated value {terminated}"
+        );
     }
 }

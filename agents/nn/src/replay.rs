@@ -289,8 +289,11 @@ impl NStep {
         }
     }
 
-    /// Record row `row`'s step (its observation, action, reward, whether the episode ended and
-    /// the observation after it) and move every transition that is complete into `replay`.
+    /// Record row `row`'s step (its observation, action, reward, how it ended the episode and
+    /// the observation after it: row `next.1` of `next.0`) and move every transition that is
+    /// complete into `replay`. After a truncation `next` is the observation the episode ended
+    /// on, and the pending transitions bootstrap from it (discount `gamma^k` for `k` steps
+    /// folded) instead of ending with discount 0.
     #[allow(clippy::too_many_arguments)]
     pub fn push(
         &mut self,
@@ -298,8 +301,8 @@ impl NStep {
         obs: &ObsRows,
         action: &[i32],
         reward: f32,
-        done: bool,
-        next: &ObsRows,
+        end: StepEnd,
+        next: (&ObsRows, usize),
         replay: &mut Replay,
     ) {
         let (n, gamma) = (self.n, self.gamma);
@@ -319,13 +322,18 @@ impl NStep {
                 &p.actions[k * a..(k + 1) * a],
                 ret,
                 discount,
-                next,
-                row,
+                next.0,
+                next.1,
             );
         };
-        if done {
-            for k in 0..p.rewards.len() {
-                emit(p, k, 0.0, replay);
+        if end != StepEnd::Continues {
+            let len = p.rewards.len();
+            for k in 0..len {
+                let discount = match end {
+                    StepEnd::Truncated => gamma.powi((len - k) as i32),
+                    _ => 0.0,
+                };
+                emit(p, k, discount, replay);
             }
             p.obs.clear();
             p.actions.clear();
@@ -341,6 +349,17 @@ impl NStep {
             p.rewards.remove(0);
         }
     }
+}
+
+/// How a row's step left its episode, for [`NStep::push`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepEnd {
+    /// The episode goes on.
+    Continues,
+    /// A real end: nothing follows, the target does not bootstrap.
+    Terminated,
+    /// Cut by a time limit: the target bootstraps from the final observation.
+    Truncated,
 }
 
 #[cfg(test)]
@@ -372,16 +391,83 @@ mod tests {
         let mut ns = NStep::new(2, 0.5, 1, dims());
         // `push` reads row `row` (here 0) of the batch-wide obs and next obs.
         let wide = row;
-        ns.push(0, &wide(0.0), &[0], 1.0, false, &wide(1.0), &mut replay);
+        ns.push(
+            0,
+            &wide(0.0),
+            &[0],
+            1.0,
+            StepEnd::Continues,
+            (&wide(1.0), 0),
+            &mut replay,
+        );
         assert_eq!(replay.len(), 0);
-        ns.push(0, &wide(1.0), &[1], 2.0, false, &wide(2.0), &mut replay);
+        ns.push(
+            0,
+            &wide(1.0),
+            &[1],
+            2.0,
+            StepEnd::Continues,
+            (&wide(2.0), 0),
+            &mut replay,
+        );
         assert_eq!(replay.len(), 1);
-        ns.push(0, &wide(2.0), &[2], 4.0, true, &wide(9.0), &mut replay);
+        ns.push(
+            0,
+            &wide(2.0),
+            &[2],
+            4.0,
+            StepEnd::Terminated,
+            (&wide(9.0), 0),
+            &mut replay,
+        );
         assert_eq!(replay.len(), 3);
         assert_eq!(replay.rewards, vec![1.0 + 0.5 * 2.0, 2.0 + 0.5 * 4.0, 4.0]);
         assert_eq!(replay.discounts, vec![0.25, 0.0, 0.0]);
         assert_eq!(replay.obs.rows.vector, vec![0.0, 1.0, 2.0]);
         assert_eq!(replay.next_obs.rows.vector[0], 2.0);
+    }
+
+    /// Protects bootstrapping past a time limit: a truncated episode flushes its window like
+    /// an end, but each transition keeps `gamma^k` for its `k` folded steps and bootstraps
+    /// from the final observation it was given, not from the next episode's first.
+    #[test]
+    fn a_truncated_window_bootstraps_from_the_final_observation() {
+        let mut replay = Replay::uniform(dims(), 1, 16);
+        let mut ns = NStep::new(3, 0.5, 1, dims());
+        ns.push(
+            0,
+            &row(0.0),
+            &[0],
+            1.0,
+            StepEnd::Continues,
+            (&row(1.0), 0),
+            &mut replay,
+        );
+        ns.push(
+            0,
+            &row(1.0),
+            &[1],
+            2.0,
+            StepEnd::Truncated,
+            (&row(7.0), 0),
+            &mut replay,
+        );
+        assert_eq!(replay.len(), 2);
+        assert_eq!(replay.rewards, vec![1.0 + 0.5 * 2.0, 2.0]);
+        assert_eq!(replay.discounts, vec![0.25, 0.5]);
+        assert_eq!(replay.next_obs.rows.vector, vec![7.0, 7.0]);
+        // The window starts afresh: the next step folds nothing from before the cut.
+        ns.push(
+            0,
+            &row(20.0),
+            &[0],
+            8.0,
+            StepEnd::Terminated,
+            (&row(21.0), 0),
+            &mut replay,
+        );
+        assert_eq!(replay.rewards[2], 8.0);
+        assert_eq!(replay.discounts[2], 0.0);
     }
 
     /// Protects n-step returns at episode boundaries with several rows: one row's episode end
@@ -406,7 +492,12 @@ mod tests {
                     done: [bool; 2],
                     next: &ObsRows| {
             for row in 0..2 {
-                ns.push(row, obs, &[row as i32], r[row], done[row], next, replay);
+                let end = if done[row] {
+                    StepEnd::Terminated
+                } else {
+                    StepEnd::Continues
+                };
+                ns.push(row, obs, &[row as i32], r[row], end, (next, row), replay);
             }
         };
         // Row 0 plays 0 -> 1 and ends (reward 4); row 1 plays 10 -> 11 -> 12 -> 13.

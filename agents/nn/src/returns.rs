@@ -1,8 +1,10 @@
 //! Return estimators on host arrays laid out step-major (`[T][N]`, index `t * n + i`).
 //!
 //! `dones[t * n + i]` says that row `i`'s episode ended on step `t` (the transition out of
-//! observation `t`), so nothing is bootstrapped across it. Truncation is treated as an end: the
-//! auto-reset bridge has already replaced the final observation (CleanRL does the same).
+//! observation `t`), so nothing is carried across it, truncated or terminated: the next
+//! observation is already the next episode's. A truncated step still bootstraps: the caller
+//! has added `gamma V(final observation)` to its reward (`learners::onpolicy`), which is
+//! exactly the target `r + gamma V(s_final)` of a step that did not end the return.
 
 /// Generalised advantage estimation (Schulman et al. 2016), CleanRL's loop:
 /// `delta_t = r_t + gamma V_{t+1} (1 - d_t) - V_t`,

@@ -66,6 +66,8 @@ pub struct Oracle {
     rows: Tensor,
     prev_obs: ObsRows,
     prev_done: Vec<bool>,
+    /// The last step's terminal flags (its ends, less the truncations).
+    terminals: Vec<f32>,
     diag: [f64; 18],
 }
 
@@ -143,6 +145,7 @@ impl Oracle {
             rows: Tensor::arange(rows as i64, (Kind::Int64, device)),
             prev_obs: ObsRows::new(dims),
             prev_done: vec![true; rows],
+            terminals: vec![0.0; rows],
             h,
             spec: spec.clone(),
             scheme,
@@ -237,8 +240,19 @@ impl Oracle {
         self.workers.step(&actions)?;
         ctx.record(&self.workers.costs, &self.workers.episodes);
         let w = &self.workers;
-        self.replay
-            .push(&self.prev_obs, &actions, &w.rewards, &w.costs, &w.dones);
+        // A truncated episode ended, but not in a terminal state: the end head must not learn it.
+        self.terminals.clone_from(&w.dones);
+        for &r in &w.truncated_rows {
+            self.terminals[r] = 0.0;
+        }
+        self.replay.push(
+            &self.prev_obs,
+            &actions,
+            &w.rewards,
+            &w.costs,
+            &w.dones,
+            &self.terminals,
+        );
         for (p, &d) in self.prev_done.iter_mut().zip(&w.dones) {
             *p = d > 0.0;
         }

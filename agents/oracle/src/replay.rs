@@ -1,7 +1,8 @@
 //! The sequence replay of the world model (seed Table B.18: buffer 9 000, batches of 48
 //! sequences of 48 steps): one ring per row holding, per step, the observation and its legal
-//! mask, the action taken, the reward, safety cost and end flag of that transition, whether an
-//! episode started at that step, and the cost target with whether it is known yet.
+//! mask, the action taken, the reward, safety cost and terminal flag of that transition (a real
+//! end, what the world model's end head learns; an episode cut by a time limit is not one),
+//! whether an episode started at that step, and the cost target with whether it is known yet.
 //!
 //! Cost targets (seed section 5.4): when a row's episode ends with a positive reward on its
 //! last step (a positive terminal state), each of its steps still in the ring is labelled with
@@ -126,7 +127,9 @@ impl SeqReplay {
     }
 
     /// Store one vector step: `obs` (the observations acted on, one per row), the actions
-    /// taken, and each row's reward, safety cost and end flag.
+    /// taken, and each row's reward, safety cost, whether its episode ended (`dones`:
+    /// terminated or truncated, the next step starts a sequence afresh) and whether that end
+    /// was terminal (`terminals`, the end head's target).
     pub fn push(
         &mut self,
         obs: &ObsRows,
@@ -134,6 +137,7 @@ impl SeqReplay {
         rewards: &[f32],
         costs: &[f32],
         dones: &[f32],
+        terminals: &[f32],
     ) {
         let (d, a, cap) = (self.dims, self.action_len, self.cap);
         let n = d.plane_len();
@@ -155,7 +159,7 @@ impl SeqReplay {
             ring.actions[s * a..(s + 1) * a].copy_from_slice(&actions[row * a..(row + 1) * a]);
             ring.rewards[s] = rewards[row];
             ring.costs[s] = costs[row];
-            ring.dones[s] = dones[row];
+            ring.dones[s] = terminals[row];
             ring.firsts[s] = f32::from(u8::from(ring.next_first));
             ring.cost_target[s] = 0.0;
             ring.cost_known[s] = 0.0;
@@ -270,7 +274,7 @@ mod tests {
             (0.0, 0.0),
         ];
         for (i, &(rew, done)) in script.iter().enumerate() {
-            r.push(&step(i as f32), &[1], &[rew], &[0.0], &[done]);
+            r.push(&step(i as f32), &[1], &[rew], &[0.0], &[done], &[done]);
         }
         let ring = &r.rings[0];
         assert_eq!(&ring.cost_target[..6], &[0.3, 0.2, 0.1, 1.0, 1.0, 0.0]);

@@ -46,7 +46,7 @@ fn random_replay(h: &OracleHyper, steps: usize) -> (SeqReplay, bot_host_sdk::Env
         let dones: Vec<f32> = (0..4)
             .map(|row| f32::from(u8::from(env.done(row).0)))
             .collect();
-        r.push(&obs, &a, env.rewards(), env.costs(), &dones);
+        r.push(&obs, &a, env.rewards(), env.costs(), &dones, &dones);
     }
     (r, spec)
 }
