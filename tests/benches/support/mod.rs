@@ -7,12 +7,18 @@ use bot_host_policy::random::sample_legal;
 use bot_host_sdk::Rng;
 
 /// The release build of the Deep Line Wars plugin (`cargo build --release -p linewars`).
+#[allow(dead_code)]
 pub fn linewars_plugin() -> PathBuf {
+    release_plugin("linewars")
+}
+
+/// The release build of plugin `name` (`cargo build --release -p NAME`).
+pub fn release_plugin(name: &str) -> PathBuf {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| root.join("target"));
-    target.join("release").join("liblinewars.so")
+    target.join("release").join(format!("lib{name}.so"))
 }
 
 /// Pick a random legal action for every one of `rows` rows from the current mask.
