@@ -116,6 +116,23 @@ impl ObsRows {
         self.rows += 1;
     }
 
+    /// Remove the first row, keeping the allocations (the rest moves up).
+    pub fn drop_first(&mut self) {
+        if self.rows == 0 {
+            return;
+        }
+        let d = self.dims;
+        let n = d.plane_len();
+        if d.planes_f32 {
+            self.planes_f32.drain(..n);
+        } else {
+            self.planes_u8.drain(..n);
+        }
+        self.vector.drain(..d.vector);
+        self.mask.drain(..d.mask);
+        self.rows -= 1;
+    }
+
     /// Append all rows of `other`.
     pub fn extend(&mut self, other: &ObsRows) {
         self.planes_u8.extend_from_slice(&other.planes_u8);

@@ -340,11 +340,7 @@ impl NStep {
             p.rewards.clear();
         } else if p.rewards.len() == n {
             emit(p, 0, gamma.powi(n as i32), replay);
-            let mut rest = ObsRows::new(p.obs.dims);
-            for k in 1..n {
-                rest.push_row_of(&p.obs, k);
-            }
-            p.obs = rest;
+            p.obs.drop_first();
             p.actions.drain(..a);
             p.rewards.remove(0);
         }
