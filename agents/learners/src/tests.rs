@@ -163,3 +163,25 @@ fn learners_bootstrap_across_truncation_but_not_termination() {
         );
     }
 }
+
+/// Protects `Versus`' share of the final observations: of a two-runner treadmill's
+/// truncations it forwards the learner's rows only, numbered as the learner's rows.
+#[test]
+fn versus_forwards_only_the_learners_final_observations() {
+    let env = bot_host_policy::DirectVecEnv::<treadmill::Treadmill>::new(
+        &["host", "host"],
+        json!({"limit": 2}),
+        3,
+    )
+    .unwrap();
+    let mut v =
+        crate::Versus::new(Box::new(env), Box::new(bot_host_policy::Random::new())).unwrap();
+    v.reset(1).unwrap();
+    v.step(&[0; 3]).unwrap();
+    assert!(v.finals().is_none(), "nothing was cut yet");
+    v.step(&[1; 3]).unwrap();
+    let f = v.finals().expect("every game was cut after 2 steps");
+    assert_eq!(f.rows, [0, 1, 2]);
+    assert_eq!(f.batch.vector, [0.5; 3]);
+    assert_eq!(v.done(1), (false, true));
+}

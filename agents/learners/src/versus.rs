@@ -4,7 +4,7 @@
 //! is reset with a fresh seed whenever its episode ends. This is how a learner trains or is
 //! evaluated against an opponent that the bridge itself does not provide.
 
-use bot_host_policy::{Agent, Batch, PlanesRef, RowOutcome, VecEnv};
+use bot_host_policy::{Agent, Batch, FinalRows, Finals, PlanesRef, RowOutcome, VecEnv};
 use bot_host_sdk::spec::SlotDriver;
 use bot_host_sdk::{BridgeError, EnvSpec, rng::mix_seed};
 
@@ -24,6 +24,8 @@ pub struct Versus {
     costs: Vec<f32>,
     actions: Vec<i32>,
     opponent_rows: Vec<usize>,
+    /// The learner's rows among the inner env's final observations.
+    finals: FinalRows,
 }
 
 impl std::fmt::Debug for Versus {
@@ -71,6 +73,7 @@ impl Versus {
             mask: Vec::new(),
             rewards: Vec::new(),
             costs: Vec::new(),
+            finals: FinalRows::default(),
         })
     }
 
@@ -100,6 +103,14 @@ impl Versus {
         self.rewards.extend((0..self.envs).map(|e| rw[2 * e]));
         self.costs.clear();
         self.costs.extend((0..self.envs).map(|e| c[2 * e]));
+        self.finals.clear();
+        if let Some(f) = self.env.finals() {
+            for (k, &r) in f.rows.iter().enumerate() {
+                if r % 2 == 0 {
+                    self.finals.push_row(&f.batch, k, r / 2);
+                }
+            }
+        }
     }
 }
 
@@ -172,5 +183,9 @@ impl VecEnv for Versus {
 
     fn outcome(&self, row: usize) -> RowOutcome {
         self.env.outcome(2 * row)
+    }
+
+    fn finals(&self) -> Option<Finals<'_>> {
+        self.finals.get(&self.spec)
     }
 }

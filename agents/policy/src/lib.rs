@@ -12,7 +12,7 @@ pub mod vec_env;
 
 pub use bot_host_sdk::EnvSpec;
 pub use random::{Random, Uniform};
-pub use turnover::{Finals, StepOutputs, Turnover};
+pub use turnover::{FinalRows, Finals, StepOutputs, Turnover};
 pub use vec_env::{DirectVecEnv, RowOutcome, VecEnv};
 
 /// Observation planes of a batch, in the dtype the spec declares.

@@ -22,9 +22,10 @@ pub struct Finals<'a> {
     pub batch: Batch<'a>,
 }
 
-/// Compact copies of some rows of a batch.
+/// Compact copies of some rows of batches, each under the row number it stands for: the store
+/// behind [`Finals`], for vector envs that keep or forward final observations.
 #[derive(Debug, Clone, Default)]
-struct FinalObs {
+pub struct FinalRows {
     rows: Vec<usize>,
     planes_u8: Vec<u8>,
     planes_f32: Vec<f32>,
@@ -32,8 +33,8 @@ struct FinalObs {
     mask: Vec<u8>,
 }
 
-impl FinalObs {
-    fn clear(&mut self) {
+impl FinalRows {
+    pub fn clear(&mut self) {
         self.rows.clear();
         self.planes_u8.clear();
         self.planes_f32.clear();
@@ -41,9 +42,10 @@ impl FinalObs {
         self.mask.clear();
     }
 
-    fn push_row(&mut self, from: &Batch<'_>, row: usize) {
-        let spec = from.spec;
-        let n = spec.planes.len();
+    /// Keep row `row` of `from` as the final observation of row `as_row` (rows are pushed in
+    /// ascending `as_row` order).
+    pub fn push_row(&mut self, from: &Batch<'_>, row: usize, as_row: usize) {
+        let n = from.spec.planes.len();
         match from.planes {
             PlanesRef::U8(p) => self.planes_u8.extend_from_slice(&p[row * n..(row + 1) * n]),
             PlanesRef::F32(p) => self
@@ -52,20 +54,27 @@ impl FinalObs {
         }
         self.vector.extend_from_slice(from.vector_row(row));
         self.mask.extend_from_slice(from.mask_row(row));
-        self.rows.push(row);
+        self.rows.push(as_row);
     }
 
-    fn batch<'a>(&'a self, spec: &'a EnvSpec) -> Batch<'a> {
+    /// The rows kept, as [`Finals`] of a batch shaped by `spec` (`None` when there are none).
+    pub fn get<'a>(&'a self, spec: &'a EnvSpec) -> Option<Finals<'a>> {
+        if self.rows.is_empty() {
+            return None;
+        }
         let planes = match spec.planes.dtype {
             bot_host_sdk::Dtype::U8 => PlanesRef::U8(&self.planes_u8),
             bot_host_sdk::Dtype::F32 => PlanesRef::F32(&self.planes_f32),
         };
-        Batch {
-            spec,
-            planes,
-            vector: &self.vector,
-            mask: &self.mask,
-        }
+        Some(Finals {
+            rows: &self.rows,
+            batch: Batch {
+                spec,
+                planes,
+                vector: &self.vector,
+                mask: &self.mask,
+            },
+        })
     }
 }
 
@@ -89,7 +98,7 @@ pub struct Turnover {
     /// The finished envs' last rewards and costs (per row) and flags (per env).
     kept: Vec<(f32, f32)>,
     kept_flags: Vec<(u8, u8)>,
-    finals: FinalObs,
+    finals: FinalRows,
 }
 
 impl Turnover {
@@ -102,7 +111,7 @@ impl Turnover {
             done_seeds: Vec::with_capacity(num_envs),
             kept: Vec::new(),
             kept_flags: Vec::with_capacity(num_envs),
-            finals: FinalObs::default(),
+            finals: FinalRows::default(),
         }
     }
 
@@ -141,7 +150,7 @@ impl Turnover {
             for r in env * slots..(env + 1) * slots {
                 self.kept.push((reward[r], cost[r]));
                 if term == 0 {
-                    self.finals.push_row(batch, r);
+                    self.finals.push_row(batch, r, r);
                 }
             }
         }
@@ -163,10 +172,7 @@ impl Turnover {
     /// The final observations of the last step's truncated episodes (`None` when there were
     /// none).
     pub fn finals<'a>(&'a self, spec: &'a EnvSpec) -> Option<Finals<'a>> {
-        (!self.finals.rows.is_empty()).then(|| Finals {
-            rows: &self.finals.rows,
-            batch: self.finals.batch(spec),
-        })
+        self.finals.get(spec)
     }
 }
 

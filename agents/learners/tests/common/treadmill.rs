@@ -3,7 +3,8 @@
 //! terminated. The observation never changes, so a learner cannot tell how close the cut is:
 //! its value of the one state is `1 / (1 - gamma)` if it bootstraps across truncations, and
 //! the mean of `(1 - gamma^k) / (1 - gamma)` over `k = 1..=limit` if it treats them as ends.
-//! Both actions are legal and do the same.
+//! Both actions are legal and do the same. A line-up of two `host` players gives two runners
+//! per game, each paid 1 per step.
 #![allow(dead_code)]
 
 use bot_host_policy::DirectVecEnv;
@@ -12,18 +13,21 @@ use bot_host_sdk::{Bridge, BridgeError, Config, Describe, EnvOut, Event, Planes,
 
 pub struct Treadmill {
     spec: EnvSpec,
+    slots: usize,
     limit: u32,
     terminal: bool,
     t: Vec<u32>,
 }
 
-fn observe(out: &mut EnvOut<'_>) {
-    let mut s = out.slot(0);
-    if let Planes::U8(planes) = &mut s.planes {
-        planes.fill(1);
+fn observe(out: &mut EnvOut<'_>, slots: usize) {
+    for slot in 0..slots {
+        let mut s = out.slot(slot);
+        if let Planes::U8(planes) = &mut s.planes {
+            planes.fill(1);
+        }
+        s.vector[0] = 0.5;
+        s.mask.fill(1);
     }
-    s.vector[0] = 0.5;
-    s.mask.fill(1);
 }
 
 impl Bridge for Treadmill {
@@ -43,12 +47,15 @@ impl Bridge for Treadmill {
         config.check_known_options(&["limit", "terminal"])?;
         let limit: u32 = config.option("limit", 3)?;
         let terminal: bool = config.option("terminal", false)?;
+        let slots = config.players.as_ref().map_or(1, |p| p.len().max(1));
         let spec = EnvSpec {
             name: "treadmill".into(),
-            players: vec![PlayerSlot {
-                name: "runner".into(),
-                driver: SlotDriver::Host,
-            }],
+            players: (0..slots)
+                .map(|i| PlayerSlot {
+                    name: format!("runner{i}"),
+                    driver: SlotDriver::Host,
+                })
+                .collect(),
             planes: PlanesSpec {
                 channels: 1,
                 height: 1,
@@ -75,6 +82,7 @@ impl Bridge for Treadmill {
         };
         Ok(Treadmill {
             spec,
+            slots,
             limit,
             terminal,
             t: vec![0; num_envs],
@@ -87,13 +95,13 @@ impl Bridge for Treadmill {
 
     fn reset(&mut self, env: usize, _seed: u64, out: &mut EnvOut<'_>) -> Result<(), BridgeError> {
         self.t[env] = 0;
-        observe(out);
+        observe(out, self.slots);
         Ok(())
     }
 
     fn step(&mut self, env: usize, _: &[i32], out: &mut EnvOut<'_>) -> Result<(), BridgeError> {
         self.t[env] += 1;
-        out.reward[0] = 1.0;
+        out.reward.fill(1.0);
         if self.t[env] >= self.limit {
             if self.terminal {
                 out.set_terminated(true);
@@ -106,7 +114,7 @@ impl Bridge for Treadmill {
                 ..Event::default()
             });
         }
-        observe(out);
+        observe(out, self.slots);
         Ok(())
     }
 }
