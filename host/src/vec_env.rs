@@ -90,10 +90,7 @@ impl PoolVecEnv {
         self.pool.reset(ids, seeds).map_err(bridge_error)?;
         if let Some(run) = &mut self.scenario {
             for (&e, &seed) in ids.iter().zip(seeds) {
-                run.steps[e as usize] = 0;
-                run.scenario
-                    .on_reset(e as usize, seed)
-                    .map_err(|err| BridgeError(format!("scenario: on_reset: {err}")))?;
+                run.started(e as usize, seed)?;
             }
         }
         let b = &mut self.pool.buffers;
@@ -104,6 +101,16 @@ impl PoolVecEnv {
             truncated: &mut b.truncated,
         });
         Ok(())
+    }
+}
+
+impl ScenarioRun {
+    /// Env `env` started an episode with `seed`.
+    fn started(&mut self, env: usize, seed: u64) -> Result<(), BridgeError> {
+        self.steps[env] = 0;
+        self.scenario
+            .on_reset(env, seed)
+            .map_err(|e| BridgeError(format!("scenario: on_reset: {e}")))
     }
 }
 
@@ -142,10 +149,7 @@ impl VecEnv for PoolVecEnv {
         self.turnover.started(&seeds);
         if let Some(run) = &mut self.scenario {
             for (env, &s) in seeds.iter().enumerate() {
-                run.steps[env] = 0;
-                run.scenario
-                    .on_reset(env, s)
-                    .map_err(|e| BridgeError(format!("scenario: on_reset: {e}")))?;
+                run.started(env, s)?;
             }
         }
         Ok(())

@@ -199,7 +199,6 @@ impl Learner for A2c {
 
     #[cfg(test)]
     fn value(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<f32> {
-        let _g = tch::no_grad_guard();
-        crate::onpolicy::to_host(&self.model.forward(&rows.to_tensors(device)).1)
+        crate::onpolicy::state_values(&self.model, rows, device)
     }
 }

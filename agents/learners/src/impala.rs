@@ -196,7 +196,7 @@ fn actor(
     shared: &Shared,
     tx: &SyncSender<Result<Unroll, String>>,
 ) {
-    let unroll = h.unroll_length;
+    let (unroll, discount) = (h.unroll_length, h.discounting as f32);
     let run = || -> Result<(), String> {
         let vs = nn::VarStore::new(Device::Cpu);
         let model = network(&vs, spec, &h.net).map_err(|e| e.to_string())?;
@@ -243,7 +243,6 @@ fn actor(
                 let at = u.bootstrap.len();
                 u.rewards.extend_from_slice(&out.rewards);
                 u.bootstrap.resize(at + rows, 0.0);
-                let discount = h.discounting as f32;
                 let boot = truncation_bootstrap(
                     &model,
                     &out.truncated_rows,
@@ -400,8 +399,7 @@ impl Learner for Impala {
 
     #[cfg(test)]
     fn value(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<f32> {
-        let _g = tch::no_grad_guard();
-        crate::onpolicy::to_host(&self.model.forward(&rows.to_tensors(device)).1)
+        crate::onpolicy::state_values(&self.model, rows, device)
     }
 
     fn finish(&mut self) {

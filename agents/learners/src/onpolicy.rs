@@ -71,12 +71,16 @@ pub(crate) fn truncation_bootstrap(
     if rows.is_empty() {
         return Vec::new();
     }
-    let _g = tch::no_grad_guard();
-    let (_, v) = model.forward(&finals.to_tensors(device));
     rows.iter()
-        .zip(to_host(&v))
+        .zip(state_values(model, finals, device))
         .map(|(&r, v)| (r, gamma * v))
         .collect()
+}
+
+/// The critic's `V` of every row of `rows`, without building a graph.
+pub(crate) fn state_values(model: &ActorCritic, rows: &ObsRows, device: tch::Device) -> Vec<f32> {
+    let _g = tch::no_grad_guard();
+    to_host(&model.forward(&rows.to_tensors(device)).1)
 }
 
 /// `T` steps of every row, step-major (`index = t * rows + row`).
@@ -140,9 +144,7 @@ pub(crate) fn collect(
         }
         ro.dones.extend_from_slice(&workers.dones);
     }
-    let _g = tch::no_grad_guard();
-    let (_, v) = model.forward(&workers.obs.to_tensors(ctx.device));
-    ro.last_values = to_host(&v);
+    ro.last_values = state_values(model, &workers.obs, ctx.device);
     Ok(ro)
 }
 
