@@ -136,7 +136,7 @@ fn treadmill_value(algo: Algo, terminal: bool, steps: u64) -> f32 {
 
 /// Protects bootstrapping across time limits (Pardo et al. 2018) in every learner: on the
 /// treadmill (reward 1 every step, episodes cut after 3 steps, an observation that never
-/// changes) with gamma 0.8, a cut reported as truncated must leave the learned value near
+/// changes) with gamma 0.8 (3 000 env steps, IMPALA 12 000), a cut reported as truncated must leave the learned value near
 /// `1 / (1 - 0.8) = 5`, while the same cut reported as terminated gives about 1.75 (the mean
 /// of `(1 - 0.8^k) / 0.2` over k = 1..3, what the on-policy returns estimate) to 2.14 (the
 /// fixed point of one-step Q targets over the three steps, `Q = (2 (1 + 0.8 Q) + 1) / 3`),
@@ -146,8 +146,11 @@ fn treadmill_value(algo: Algo, terminal: bool, steps: u64) -> f32 {
 fn learners_bootstrap_across_truncation_but_not_termination() {
     for algo in Algo::ALL {
         let t = std::time::Instant::now();
-        let truncated = treadmill_value(algo, false, 3000);
-        let terminated = treadmill_value(algo, true, 3000);
+        // IMPALA's actors run ahead of its learner by a number of unrolls that depends on
+        // thread timing; more steps let its value settle however busy the machine is.
+        let steps = if algo == Algo::Impala { 12_000 } else { 3_000 };
+        let truncated = treadmill_value(algo, false, steps);
+        let terminated = treadmill_value(algo, true, steps);
         eprintln!(
             "{algo}: value {truncated:.2} when cut by truncation, {terminated:.2} by termination \
              ({:.1}s)",
