@@ -15,6 +15,7 @@ pub mod effects;
 pub mod fog;
 pub mod game;
 pub mod geom;
+pub mod lockstep;
 pub mod map;
 pub mod mapfile;
 pub mod mapgen;

@@ -211,10 +211,16 @@ impl Match {
 
     /// One tick with bot decisions only.
     pub fn tick(&mut self) {
+        self.tick_with([None; NUM_PLAYERS]);
+    }
+
+    /// One tick in which the host seats with `Some(action)` decide, in seat order with the
+    /// bots (a replay of another engine's choices, for instance).
+    pub fn tick_with(&mut self, host_actions: [Option<usize>; NUM_PLAYERS]) {
         if self.game.is_over() {
             return;
         }
-        self.decide([None; NUM_PLAYERS]);
+        self.decide(host_actions);
         self.game.run_tick();
     }
 
