@@ -33,8 +33,13 @@ impl PointF {
     }
 
     /// The cell a point lies in: round half up, then truncate toward zero (as a C cast does).
+    /// ELF's `(int)(x + 0.5)` adds a double `0.5`, so the sum is taken in f64: in f32,
+    /// 0.49999997 + 0.5 would round up to 1.0 and put the point in the next cell.
     pub fn to_coord(self) -> Coord {
-        Coord::new((self.x + 0.5) as i32, (self.y + 0.5) as i32)
+        Coord::new(
+            (f64::from(self.x) + 0.5) as i32,
+            (f64::from(self.y) + 0.5) as i32,
+        )
     }
 
     pub fn l2_sqr(self, other: PointF) -> f32 {

@@ -23,7 +23,6 @@ use crate::units::UnitId;
 
 /// `kDistEps`.
 pub const DIST_EPS: f32 = 1e-3;
-const CACHE_SLOTS: usize = 1024;
 const CACHE_FRESH_TICKS: i32 = 10;
 /// After this many expansions the most promising cell so far counts as the goal.
 const MAX_PLANNING_ITERATIONS: i32 = 1000;
@@ -46,26 +45,22 @@ impl Hasher for PairHasher {
     }
 }
 
+type PairMap<V> = HashMap<u32, V, BuildHasherDefault<PairHasher>>;
+
 /// A per-player path cache: (start cell, target cell) -> (tick, first waypoint), and the
 /// learned A* heuristic per (cell, target cell) (`Player::_cache`, `Player::_heuristics`).
-#[derive(Debug, Clone)]
+/// Both keep every key, as ELF's maps do: the cache answer is shared by all of the player's
+/// units and decides their moves, so a lossy table would change the game. `clear` keeps the
+/// capacity, so after the first games no step allocates.
+#[derive(Debug, Clone, Default)]
 pub struct PathCache {
-    slots: Vec<(u32, i32, i32)>,
-    heuristics: HashMap<u32, f32, BuildHasherDefault<PairHasher>>,
-}
-
-impl Default for PathCache {
-    fn default() -> Self {
-        PathCache {
-            slots: vec![(u32::MAX, 0, -1); CACHE_SLOTS],
-            heuristics: HashMap::default(),
-        }
-    }
+    answers: PairMap<(i32, i32)>,
+    heuristics: PairMap<f32>,
 }
 
 impl PathCache {
     pub fn clear(&mut self) {
-        self.slots.fill((u32::MAX, 0, -1));
+        self.answers.clear();
         self.heuristics.clear();
     }
 
@@ -90,17 +85,15 @@ impl PathCache {
         self.heuristics.insert(key, value.max(min));
     }
 
-    fn slot(key: u32) -> usize {
-        (key.wrapping_mul(0x9E37_79B1) >> 22) as usize % CACHE_SLOTS
-    }
-
+    /// The answer stored for `key` if it is fresher than 10 ticks (ELF drops a stale one on
+    /// lookup; here it just waits to be overwritten).
     fn get(&self, key: u32, tick: i32) -> Option<i32> {
-        let (k, t, loc) = self.slots[Self::slot(key)];
-        (k == key && tick - t < CACHE_FRESH_TICKS).then_some(loc)
+        let &(t, loc) = self.answers.get(&key)?;
+        (tick - t < CACHE_FRESH_TICKS).then_some(loc)
     }
 
     fn put(&mut self, key: u32, tick: i32, loc: i32) {
-        self.slots[Self::slot(key)] = (key, tick, loc);
+        self.answers.insert(key, (tick, loc));
     }
 }
 
@@ -157,7 +150,8 @@ fn line_dist(a: Coord, b: Coord) -> f32 {
 /// Sample the segment every 0.1 cell and check each new cell on the way (`line_passable`).
 pub fn line_passable(m: &GameMap, id: UnitId, s: PointF, t: PointF) -> bool {
     let dist = s.l2_sqr(t).sqrt();
-    let n = (dist * 10.0 + 0.5) as i32;
+    // As ELF's `(int)(dist * 10 + 0.5)`: the product in f32, the sum in f64.
+    let n = (f64::from(dist * 10.0) + 0.5) as i32;
     if n <= 1 {
         return true;
     }
@@ -241,10 +235,17 @@ pub fn plan(
         let c = m.coord(v.loc as usize);
         for i in 0..4 {
             let next = Coord::new(c.x + DX[i], c.y + DY[i]);
-            if !m.is_in(next) {
+            // ELF takes a neighbour's loc as `y * width + x` with no bounds check, so a step
+            // off the left or right edge lands on the row below or above. Such a loc counts
+            // only when it is the target, whose cell is never tested: then, as in ELF, the
+            // search reaches the target through the wrap.
+            let ln = if m.is_in(next) {
+                m.loc(next)
+            } else if next.y * m.width + next.x == lt {
+                lt as usize
+            } else {
                 continue;
-            }
-            let ln = m.loc(next);
+            };
             if sc.from[ln] != UNSEEN {
                 continue;
             }
