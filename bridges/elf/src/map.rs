@@ -2,6 +2,12 @@
 //!
 //! Units are discs of radius 0.25: a position is free when no other unit is closer than 0.5.
 //! The index buckets units into 0.5-wide squares so a free-check looks at 9 buckets.
+//!
+//! As ELF's `LocalitySearch`, the index covers [-0.5, size + 0.5] on each axis; a unit
+//! outside it (units may stand up to half a cell beyond the map edge and a little more) is
+//! kept apart, and a free-check inside the region looks only at the units inside, one outside
+//! only at the units outside. So near the edge a unit can step over one that stands just
+//! inside: a quirk of ELF's that decides some moves there.
 
 use crate::geom::{Coord, PointF};
 use crate::units::UnitId;
@@ -19,6 +25,8 @@ pub struct GameMap {
     nbx: i32,
     nby: i32,
     buckets: Vec<Vec<(UnitId, PointF)>>,
+    /// Units outside the indexed region (ELF's `_irreg_keys2locs`).
+    outside: Vec<(UnitId, PointF)>,
 }
 
 impl GameMap {
@@ -32,6 +40,7 @@ impl GameMap {
             nbx,
             nby,
             buckets: (0..nbx * nby).map(|_| Vec::with_capacity(4)).collect(),
+            outside: Vec::new(),
         }
     }
 
@@ -41,6 +50,7 @@ impl GameMap {
         for b in &mut self.buckets {
             b.clear();
         }
+        self.outside.clear();
     }
 
     pub fn cells(&self) -> usize {
@@ -90,8 +100,21 @@ impl GameMap {
         (((p.x + 0.5) / BUCKET) as i32, ((p.y + 0.5) / BUCKET) as i32)
     }
 
-    /// No unit other than `exclude` within 0.5 of `p`.
+    /// Inside the indexed region (`LocalitySearch::IsRegular`, bounds included).
+    fn indexed(&self, p: PointF) -> bool {
+        (-0.5..=self.width as f32 + 0.5).contains(&p.x)
+            && (-0.5..=self.height as f32 + 0.5).contains(&p.y)
+    }
+
+    /// No unit other than `exclude` within 0.5 of `p`, among the units on `p`'s side of the
+    /// index border (see the module doc).
     pub fn is_empty(&self, p: PointF, exclude: Option<UnitId>) -> bool {
+        if !self.indexed(p) {
+            return !self
+                .outside
+                .iter()
+                .any(|&(id, q)| Some(id) != exclude && p.l2_sqr(q) < MIN_DIST_SQR);
+        }
         let (bx, by) = self.bucket_of(p);
         for x in (bx - 1).max(0)..=(bx + 1).min(self.nbx - 1) {
             for y in (by - 1).max(0)..=(by + 1).min(self.nby - 1) {
@@ -113,14 +136,23 @@ impl GameMap {
     }
 
     pub fn add_unit(&mut self, id: UnitId, p: PointF) {
-        let b = self.bucket_index(p);
-        self.buckets[b].push((id, p));
+        if self.indexed(p) {
+            let b = self.bucket_index(p);
+            self.buckets[b].push((id, p));
+        } else {
+            self.outside.push((id, p));
+        }
     }
 
     pub fn remove_unit(&mut self, id: UnitId, p: PointF) {
-        let b = self.bucket_index(p);
-        if let Some(i) = self.buckets[b].iter().position(|&(u, _)| u == id) {
-            self.buckets[b].swap_remove(i);
+        let list = if self.indexed(p) {
+            let b = self.bucket_index(p);
+            &mut self.buckets[b]
+        } else {
+            &mut self.outside
+        };
+        if let Some(i) = list.iter().position(|&(u, _)| u == id) {
+            list.swap_remove(i);
         }
     }
 
