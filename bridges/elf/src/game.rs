@@ -314,6 +314,7 @@ impl Game {
         let mut i = 0;
         while i < self.cmds.len() {
             let mut c = self.cmds[i];
+            let own_tick = c.run_tick;
             c.run_tick = tick + 1;
             if !c.done {
                 if self.unit(c.unit).is_none() {
@@ -323,7 +324,7 @@ impl Game {
                         c.started = true;
                         self.register(&c);
                     }
-                    self.run_order(&mut c);
+                    self.run_order(&mut c, own_tick);
                     if c.done
                         && self.unit(c.unit).and_then(|u| u.order).map(|o| o.seq) == Some(c.seq)
                         && let Some(u) = self.unit_mut(c.unit)
@@ -367,8 +368,9 @@ impl Game {
         };
     }
 
-    pub(crate) fn record_failed_move(&mut self) {
-        self.failed[self.tick as usize % STALL_WINDOW] += 1.0;
+    /// ELF's `RecordFailedMove(tick, 1.0)`: counted at the running order's own tick.
+    pub(crate) fn record_failed_move(&mut self, tick: i32) {
+        self.failed[tick.max(0) as usize % STALL_WINDOW] += 1.0;
         self.failed_moves += 1;
     }
 

@@ -41,13 +41,14 @@ impl Game {
     }
 
     /// One path-planned step toward `target`; returns the squared distance *before* moving.
-    pub(crate) fn micro_move(&mut self, id: UnitId, target: PointF) -> f32 {
+    /// `tick` is the running order's own tick (see [`Game::run_order`]).
+    pub(crate) fn micro_move(&mut self, id: UnitId, target: PointF, tick: i32) -> f32 {
         let Some(u) = self.unit(id) else {
             return f32::MAX;
         };
         let (curr, player, speed) = (u.pos, u.player as usize, u.stats().speed);
         let dist_sqr = target.l2_sqr(curr);
-        if !u.cd_passed(Cd::Move, self.tick) {
+        if !u.cd_passed(Cd::Move, tick) {
             return dist_sqr;
         }
         let mut waypoint = target;
@@ -56,7 +57,7 @@ impl Game {
                 &self.map,
                 &mut self.players[player].paths,
                 &mut self.scratch,
-                self.tick,
+                tick,
                 id,
                 curr,
                 target,
@@ -67,26 +68,30 @@ impl Game {
         }
         match pathing::move_toward(&self.map, speed, id, curr, waypoint) {
             Step::To(to) => self.imm.push(Imm::Move { unit: id, to }),
-            Step::Blocked => self.record_failed_move(),
+            Step::Blocked => self.record_failed_move(tick),
             Step::Arrived | Step::Invalid => {}
         }
         dist_sqr
     }
 
-    pub(crate) fn run_order(&mut self, c: &mut DurCmd) {
+    /// Run one order. `tick` is the order's own tick (ELF's `CmdBase::_tick`), which its
+    /// cooldown tests, path cache and failed-move count use: the current tick, except for an
+    /// order issued by an effect (a counter-attack), whose first run comes in the next tick
+    /// but still carries the tick it was issued in, as in ELF.
+    pub(crate) fn run_order(&mut self, c: &mut DurCmd, tick: i32) {
         match c.order {
             Order::Move(p) => {
-                if self.micro_move(c.unit, p) < pathing::DIST_EPS {
+                if self.micro_move(c.unit, p, tick) < pathing::DIST_EPS {
                     c.done = true;
                 }
             }
-            Order::Attack(target) => self.run_attack(c, target),
-            Order::Gather { base, resource } => self.run_gather(c, base, resource),
-            Order::Build { ty, at } => self.run_build(c, ty, at),
+            Order::Attack(target) => self.run_attack(c, target, tick),
+            Order::Gather { base, resource } => self.run_gather(c, base, resource, tick),
+            Order::Build { ty, at } => self.run_build(c, ty, at, tick),
         }
     }
 
-    fn run_attack(&mut self, c: &mut DurCmd, target: UnitId) {
+    fn run_attack(&mut self, c: &mut DurCmd, target: UnitId, tick: i32) {
         let (Some(u), Some(t)) = (self.unit(c.unit), self.unit(target)) else {
             c.done = true;
             return;
@@ -103,7 +108,7 @@ impl Game {
         }
         let r = st.att_range as f32;
         let in_range = d <= r * r;
-        if in_range && u.cd_passed(Cd::Attack, self.tick) {
+        if in_range && u.cd_passed(Cd::Attack, tick) {
             if st.att_range <= 1 {
                 self.imm.push(Imm::Melee {
                     from: Some(c.unit),
@@ -123,11 +128,11 @@ impl Game {
                 cd: Cd::Attack,
             });
         } else if !in_range {
-            self.micro_move(c.unit, target_p);
+            self.micro_move(c.unit, target_p, tick);
         }
     }
 
-    fn run_gather(&mut self, c: &mut DurCmd, base: UnitId, resource: UnitId) {
+    fn run_gather(&mut self, c: &mut DurCmd, base: UnitId, resource: UnitId, tick: i32) {
         let (Some(b), Some(r)) = (self.unit(base), self.unit(resource)) else {
             c.done = true;
             return;
@@ -135,7 +140,7 @@ impl Game {
         let (base_p, res_p) = (b.pos, r.pos);
         match c.state {
             MOVE_TO => {
-                if self.micro_move(c.unit, res_p) < GATHER_DIST_SQR {
+                if self.micro_move(c.unit, res_p, tick) < GATHER_DIST_SQR {
                     self.imm.push(Imm::CdStart {
                         unit: c.unit,
                         cd: Cd::Gather,
@@ -146,7 +151,7 @@ impl Game {
             AT_WORK => {
                 if self
                     .unit(c.unit)
-                    .is_some_and(|u| u.cd_passed(Cd::Gather, self.tick))
+                    .is_some_and(|u| u.cd_passed(Cd::Gather, tick))
                 {
                     self.imm.push(Imm::Harvest {
                         resource,
@@ -156,7 +161,7 @@ impl Game {
                 }
             }
             _ => {
-                if self.micro_move(c.unit, base_p) < GATHER_DIST_SQR {
+                if self.micro_move(c.unit, base_p, tick) < GATHER_DIST_SQR {
                     let player = self.unit(c.unit).map_or(0, |u| u.player);
                     self.imm.push(Imm::Resource {
                         unit: c.unit,
@@ -169,7 +174,13 @@ impl Game {
         }
     }
 
-    fn run_build(&mut self, c: &mut DurCmd, ty: crate::units::UnitType, at: Option<PointF>) {
+    fn run_build(
+        &mut self,
+        c: &mut DurCmd,
+        ty: crate::units::UnitType,
+        at: Option<PointF>,
+        tick: i32,
+    ) {
         let Some(u) = self.unit(c.unit) else {
             c.done = true;
             return;
@@ -193,9 +204,9 @@ impl Game {
             } else if let Some(p) = at
                 && self.find_nearby_empty_place(p).is_some()
             {
-                self.micro_move(c.unit, p);
+                self.micro_move(c.unit, p, tick);
             }
-        } else if u.cd_passed(Cd::Build, self.tick) {
+        } else if u.cd_passed(Cd::Build, tick) {
             let spot = match at {
                 Some(p) => Some(p),
                 None => self.find_nearby_empty_place(curr),
