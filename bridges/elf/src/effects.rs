@@ -7,7 +7,7 @@
 use crate::game::{
     BULLET_HIT_DIST, BULLET_SPEED, Bullet, BulletState, EventKind, Game, Imm, Order,
 };
-use crate::units::{OrderKind, UnitType};
+use crate::units::{NO_UNIT, OrderKind, UnitType};
 
 impl Game {
     pub(crate) fn forward_bullets(&mut self) {
@@ -184,12 +184,11 @@ impl Game {
             if let Some(u) = self.unit_mut(target) {
                 u.damage_from = from;
             }
-            let can_attack = t.ty.allows(OrderKind::Attack);
-            if t.is_idle()
-                && can_attack
-                && let Some(f) = from
-            {
-                self.issue(target, Order::Attack(f));
+            // ELF counter-attacks even when the shooter is unknown (a bullet whose shooter
+            // died): that attack on nobody still takes the unit's order slot when it first
+            // runs, cancelling any other counter-attack issued this tick, and then ends.
+            if t.is_idle() && t.ty.allows(OrderKind::Attack) {
+                self.issue(target, Order::Attack(from.unwrap_or(NO_UNIT)));
             }
         }
     }

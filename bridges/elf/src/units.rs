@@ -141,6 +141,9 @@ pub const STATS: [UnitStats; NUM_UNIT_TYPES] = [
 /// all of player 0's units first, each player's in creation order.
 pub type UnitId = u32;
 
+/// An id no unit ever has (ELF's `INVALID` as a command target).
+pub const NO_UNIT: UnitId = u32::MAX;
+
 pub fn make_unit_id(raw: u32, player: u8) -> UnitId {
     (raw & 0x00ff_ffff) | ((player as u32) << 24)
 }
