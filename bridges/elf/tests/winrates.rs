@@ -29,14 +29,21 @@ fn games() -> u64 {
 }
 
 fn play(a: BotKind, b: BotKind, bot_frame_skip: i32, mask: MaskKind) -> Tally {
+    play_by(a, b, bot_frame_skip, mask, Rules::default())
+}
+
+fn play_by(a: BotKind, b: BotKind, bot_frame_skip: i32, mask: MaskKind, rules: Rules) -> Tally {
+    let int = rules.int_range_check;
     let cfg = MatchConfig {
         bot_frame_skip,
         mask,
+        rules,
         ..MatchConfig::default()
     };
     let t = series(a, b, &cfg, games());
     println!(
-        "{} vs {} (bot_frame_skip {bot_frame_skip}, mask {mask:?}): {:.0}% won, {t:?}",
+        "{} vs {} (bot_frame_skip {bot_frame_skip}, mask {mask:?}, int_range_check {int}): \
+         {:.0}% won, {t:?}",
         a.name(),
         b.name(),
         100.0 * t.rate()
@@ -73,23 +80,11 @@ fn hitandrun_beats_simple() {
 #[test]
 fn rates_are_elfs() {
     let elf = |a, b, bot_frame_skip| {
-        let cfg = MatchConfig {
-            bot_frame_skip,
-            mask: MaskKind::All,
-            rules: Rules {
-                int_range_check: true,
-                ..Rules::default()
-            },
-            ..MatchConfig::default()
+        let rules = Rules {
+            int_range_check: true,
+            ..Rules::default()
         };
-        let t = series(a, b, &cfg, games());
-        println!(
-            "ELF's rules: {} vs {}: {:.0}% won, {t:?}",
-            a.name(),
-            b.name(),
-            100.0 * t.rate()
-        );
-        t
+        play_by(a, b, bot_frame_skip, MaskKind::All, rules)
     };
     let t = elf(BotKind::HitAndRun, BotKind::Simple, 1);
     near(&t, ELF_HITANDRUN_VS_SIMPLE);
