@@ -98,10 +98,7 @@ fn rates_are_elfs() {
 /// 2 points below ELF for both bots (79.9% and 77.6% over 2 500 games).
 #[test]
 fn rule_based_bots_beat_uniform_random() {
-    let hitandrun = play(BotKind::HitAndRun, BotKind::Random, 20, MaskKind::All);
-    let simple = play(BotKind::Simple, BotKind::Random, 20, MaskKind::All);
-    near(&hitandrun, 0.776);
-    near(&simple, 0.799);
+    bots_beat_random(MaskKind::All, 0.776, 0.799);
 }
 
 /// The default `random` draws from the "effective" mask (a bot-host addition, so ELF has no
@@ -109,10 +106,20 @@ fn rule_based_bots_beat_uniform_random() {
 /// 77.8% to `simple`; 100 games must stay within 10 points of that.
 #[test]
 fn rule_based_bots_beat_random() {
-    let hitandrun = play(BotKind::HitAndRun, BotKind::Random, 20, MaskKind::Effective);
-    let simple = play(BotKind::Simple, BotKind::Random, 20, MaskKind::Effective);
-    near(&hitandrun, 0.812);
-    near(&simple, 0.778);
+    bots_beat_random(MaskKind::Effective, 0.812, 0.778);
+}
+
+/// Both bots (every 20 ticks) against `random` drawing from `mask`, each near its long-run
+/// rate.
+fn bots_beat_random(mask: MaskKind, hitandrun_rate: f64, simple_rate: f64) {
+    near(
+        &play(BotKind::HitAndRun, BotKind::Random, 20, mask),
+        hitandrun_rate,
+    );
+    near(
+        &play(BotKind::Simple, BotKind::Random, 20, mask),
+        simple_rate,
+    );
 }
 
 /// Without the cheat the bots only know what they see (and guess the enemy corner): most games
