@@ -22,6 +22,13 @@
 //! are always sized for the whole pool and indexed by environment id; `reset` and `step` touch only
 //! the rows of the ids they are given. Row `r = env * host_slots + slot` holds per-slot data
 //! (observation, mask, action, reward, cost); terminated, truncated and events are per env.
+//!
+//! Bridge bots (ABI 2): every step reports the action each player slot played, in the encoding
+//! a host agent would use, in [`StepBuffers::taken`] (`env * players + player`, all slots in game
+//! order). A host slot may also have a *stand-in*, a bridge bot named in the config's
+//! `stand_ins`: an action row whose first value is [`ACTION_DELEGATE`] is then played by that
+//! bot, and `taken` says what it chose. That is how a bridge bot can be an expert, a
+//! demonstrator, or the agent whose returns the host counts.
 
 #![no_std]
 
@@ -34,7 +41,14 @@ pub const ENTRY_SYMBOL: &[u8] = b"bot_host_bridge_v1\0";
 pub const BRIDGE_MAGIC: u64 = u64::from_le_bytes(*b"BOTHOSTB");
 
 /// Bumped on every change to any type in this crate.
-pub const ABI_VERSION: u32 = 1;
+pub const ABI_VERSION: u32 = 2;
+
+/// In the first value of a host slot's action row: let the slot's stand-in bot play this step.
+pub const ACTION_DELEGATE: i32 = -1;
+
+/// In [`StepBuffers::taken`]: no action is known for this slot this step (an outside driver, or
+/// nothing was stepped).
+pub const ACTION_UNKNOWN: i32 = -1;
 
 /// The type of [`ENTRY_SYMBOL`].
 pub type EntryFn = unsafe extern "C" fn() -> *const BridgeVTable;
@@ -78,7 +92,7 @@ pub struct ErrorBuf {
     pub len: usize,
 }
 
-/// Kinds of [`Event`]. Bridges may define kinds from [`EVENT_BRIDGE_DEFINED`] upward.
+/// Kinds of [`Event`]. Bridges may define kinds from [`event_kind::EVENT_BRIDGE_DEFINED`] upward.
 pub mod event_kind {
     pub const UNIT_CREATED: u32 = 1;
     pub const UNIT_DIED: u32 = 2;
@@ -115,7 +129,8 @@ pub struct Event {
 /// `planes_len = E*S*C*H*W` (bytes for u8 planes, `f32`s otherwise, see `planes_f32`),
 /// `vector_len = E*S*F`, `mask_len = E*S*mask_per_row`, `reward_len = cost_len = E*S`,
 /// `terminated_len = truncated_len = E`, `event_counts_len = E`,
-/// `events_len = E*max_events_per_step`.
+/// `events_len = E*max_events_per_step`, `taken_len = E*P*action_len` with `P` the number of
+/// player slots (all drivers).
 #[repr(C)]
 #[derive(Debug)]
 pub struct StepBuffers {
@@ -141,6 +156,10 @@ pub struct StepBuffers {
     /// events were dropped and the host can count them.
     pub event_counts: *mut u32,
     pub event_counts_len: usize,
+    /// Per env and player slot (game order): the action that slot played on this step, in the
+    /// host's encoding; [`ACTION_UNKNOWN`] where nobody knows (outside drivers).
+    pub taken: *mut i32,
+    pub taken_len: usize,
 }
 
 /// Opaque pool handle owned by the bridge; freed only by `destroy`.
@@ -180,7 +199,8 @@ pub struct BridgeVTable {
         seeds: *const u64,
         out: *const StepBuffers,
     ) -> Status,
-    /// Step the environments in `ids`. `actions` is pool-sized: `E*S*action_len` `i32`s.
+    /// Step the environments in `ids`. `actions` is pool-sized: `E*S*action_len` `i32`s; a row
+    /// starting with [`ACTION_DELEGATE`] is played by the slot's stand-in bot.
     pub step: unsafe extern "C" fn(
         pool: PoolPtr,
         ids: *const u32,

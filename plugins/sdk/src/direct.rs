@@ -1,49 +1,29 @@
 //! Drive a [`Bridge`] in-process, without the ABI, through exactly the same checks and row
-//! handling as the plugin path. For bridge tests and for measuring the ABI's overhead.
+//! handling as the plugin path. For bridge tests (the conformance suite runs every bridge this
+//! way) and for measuring the ABI's overhead.
+
+use std::marker::PhantomData;
+use std::ops::{Deref, DerefMut};
 
 use crate::out::Planes;
 use crate::pool::{PoolCore, Slices};
-use crate::{Bridge, BridgeError, EnvSpec, Event};
+use crate::raw::{Frame, PoolBuffers, PoolError, PoolFactory, RawPool};
+use crate::{Bridge, BridgeError, Describe, EnvSpec, Event};
 
-/// A pool of `B` with its own structure-of-arrays buffers (the host's layout).
+/// A pool of `B` with its own [`PoolBuffers`] (the host's layout). It dereferences to its
+/// buffers, so a test reads `pool.reward[0]` as the host would.
 #[derive(Debug)]
 pub struct DirectPool<B> {
     core: PoolCore<B>,
-    pub planes_u8: Vec<u8>,
-    pub planes_f32: Vec<f32>,
-    pub vector: Vec<f32>,
-    pub mask: Vec<u8>,
-    pub reward: Vec<f32>,
-    pub cost: Vec<f32>,
-    pub terminated: Vec<u8>,
-    pub truncated: Vec<u8>,
-    pub events: Vec<Event>,
-    pub event_counts: Vec<u32>,
+    buffers: PoolBuffers,
 }
 
 impl<B: Bridge> DirectPool<B> {
     /// `config` is the same JSON the host would send.
     pub fn new(config: &str, num_envs: usize) -> Result<Self, BridgeError> {
         let core = PoolCore::<B>::create(config.as_bytes(), num_envs)?;
-        let z = core.sizes();
-        let (pu8, pf32) = if core.planes_f32 {
-            (0, z.planes)
-        } else {
-            (z.planes, 0)
-        };
-        Ok(DirectPool {
-            core,
-            planes_u8: vec![0; pu8],
-            planes_f32: vec![0.0; pf32],
-            vector: vec![0.0; z.vector],
-            mask: vec![0; z.mask],
-            reward: vec![0.0; z.rows],
-            cost: vec![0.0; z.rows],
-            terminated: vec![0; z.envs],
-            truncated: vec![0; z.envs],
-            events: vec![Event::default(); z.events],
-            event_counts: vec![0; z.envs],
-        })
+        let buffers = PoolBuffers::new(&core.spec, num_envs);
+        Ok(DirectPool { core, buffers })
     }
 
     pub fn spec(&self) -> &EnvSpec {
@@ -75,30 +55,150 @@ impl<B: Bridge> DirectPool<B> {
 
     /// The events env `env` produced in the last call (those that fit).
     pub fn env_events(&self, env: usize) -> &[Event] {
-        let cap = self.core.events_per_env;
-        let n = (self.event_counts[env] as usize).min(cap);
-        &self.events[env * cap..env * cap + n]
+        self.buffers.env_events(env)
     }
 
     fn split(&mut self) -> (&mut PoolCore<B>, Slices<'_>) {
+        let b = &mut self.buffers;
         let planes = if self.core.planes_f32 {
-            Planes::F32(&mut self.planes_f32)
+            Planes::F32(&mut b.planes_f32)
         } else {
-            Planes::U8(&mut self.planes_u8)
+            Planes::U8(&mut b.planes_u8)
         };
         (
             &mut self.core,
             Slices {
                 planes,
-                vector: &mut self.vector,
-                mask: &mut self.mask,
-                reward: &mut self.reward,
-                cost: &mut self.cost,
-                terminated: &mut self.terminated,
-                truncated: &mut self.truncated,
-                events: &mut self.events,
-                event_counts: &mut self.event_counts,
+                vector: &mut b.vector,
+                mask: &mut b.mask,
+                reward: &mut b.reward,
+                cost: &mut b.cost,
+                terminated: &mut b.terminated,
+                truncated: &mut b.truncated,
+                events: &mut b.events,
+                event_counts: &mut b.event_counts,
+                taken: &mut b.taken,
             },
         )
+    }
+
+    fn origin() -> String {
+        format!("{} (in-process)", B::describe().name)
+    }
+
+    fn fail(call: &'static str, e: BridgeError) -> PoolError {
+        PoolError::new(Self::origin(), call, e.0)
+    }
+}
+
+impl<B> Deref for DirectPool<B> {
+    type Target = PoolBuffers;
+
+    fn deref(&self) -> &PoolBuffers {
+        &self.buffers
+    }
+}
+
+impl<B> DerefMut for DirectPool<B> {
+    fn deref_mut(&mut self) -> &mut PoolBuffers {
+        &mut self.buffers
+    }
+}
+
+impl<B: Bridge> RawPool for DirectPool<B> {
+    fn spec(&self) -> &EnvSpec {
+        &self.core.spec
+    }
+
+    fn num_envs(&self) -> usize {
+        self.core.num_envs
+    }
+
+    fn reset(&mut self, ids: &[u32], seeds: &[u64]) -> Result<(), PoolError> {
+        DirectPool::reset(self, ids, seeds).map_err(|e| Self::fail("reset", e))
+    }
+
+    fn step(&mut self, ids: &[u32], actions: &[i32]) -> Result<(), PoolError> {
+        DirectPool::step(self, ids, actions).map_err(|e| Self::fail("step", e))
+    }
+
+    fn buffers(&self) -> &PoolBuffers {
+        &self.buffers
+    }
+
+    fn buffers_mut(&mut self) -> &mut PoolBuffers {
+        &mut self.buffers
+    }
+
+    fn info(&mut self) -> Result<serde_json::Value, PoolError> {
+        Ok(self.core.bridge.info())
+    }
+
+    fn render(&mut self, env: usize) -> Result<Option<Frame>, PoolError> {
+        let Some(r) = self.core.spec.render else {
+            return Ok(None);
+        };
+        if env >= self.core.num_envs {
+            return Err(Self::fail(
+                "render",
+                BridgeError(format!(
+                    "env id {env} out of range (pool has {})",
+                    self.core.num_envs
+                )),
+            ));
+        }
+        let mut rgb = vec![0u8; r.width * r.height * 3];
+        self.core
+            .bridge
+            .render(env, &mut rgb)
+            .map_err(|e| Self::fail("render", e))?;
+        Ok(Some(Frame {
+            width: r.width,
+            height: r.height,
+            rgb,
+        }))
+    }
+}
+
+/// Makes [`DirectPool`]s of `B`: the in-process [`PoolFactory`].
+#[derive(Debug)]
+pub struct Direct<B> {
+    describe: Describe,
+    bridge: PhantomData<fn() -> B>,
+}
+
+impl<B: Bridge> Direct<B> {
+    pub fn new() -> Self {
+        Direct {
+            describe: B::describe(),
+            bridge: PhantomData,
+        }
+    }
+}
+
+impl<B: Bridge> Default for Direct<B> {
+    fn default() -> Self {
+        Direct::new()
+    }
+}
+
+impl<B: Bridge> PoolFactory for Direct<B> {
+    type Pool = DirectPool<B>;
+
+    fn describe(&self) -> &Describe {
+        &self.describe
+    }
+
+    fn origin(&self) -> String {
+        DirectPool::<B>::origin()
+    }
+
+    fn create(
+        &self,
+        config: &serde_json::Value,
+        num_envs: usize,
+    ) -> Result<DirectPool<B>, PoolError> {
+        DirectPool::new(&config.to_string(), num_envs)
+            .map_err(|e| PoolError::new(self.origin(), "create", e.0))
     }
 }

@@ -1,7 +1,7 @@
 //! The C side of [`export_bridge!`](crate::export_bridge): a generic vtable over any [`Bridge`].
 //!
 //! Every entry point turns raw pointers into checked slices (null pointers and lengths are
-//! refused with a message) and runs the safe [`PoolCore`] under `catch_unwind`. A panic becomes
+//! refused with a message) and runs the safe `PoolCore` under `catch_unwind`. A panic becomes
 //! [`Status::PANIC`] with its message and poisons the pool; later calls answer
 //! [`Status::POISONED`] until `destroy`.
 
@@ -299,6 +299,7 @@ unsafe fn slices<'a, B: Bridge>(
             truncated: slice("truncated", b.truncated, b.truncated_len, z.envs)?,
             events: slice("events", b.events, b.events_len, z.events)?,
             event_counts: slice("event_counts", b.event_counts, b.event_counts_len, z.envs)?,
+            taken: slice("taken", b.taken, b.taken_len, z.taken)?,
         })
     }
 }

@@ -14,17 +14,21 @@ pub mod direct;
 pub mod error;
 #[doc(hidden)]
 pub mod ffi;
+pub mod options;
 pub mod out;
 mod pool;
+pub mod raw;
 pub mod rng;
 pub mod spec;
 
 pub use bot_host_abi as abi;
-pub use bot_host_abi::{Event, event_kind};
+pub use bot_host_abi::{ACTION_DELEGATE, ACTION_UNKNOWN, Event, event_kind};
 pub use config::{Config, Driver};
-pub use direct::DirectPool;
+pub use direct::{Direct, DirectPool};
 pub use error::BridgeError;
+pub use options::{Kind, OptionDef, OptionDoc, Options};
 pub use out::{EnvOut, EventSink, Planes, SlotOut};
+pub use raw::{Batch, Frame, PlanesRef, PoolBuffers, PoolError, PoolFactory, RawPool};
 pub use rng::Rng;
 pub use serde_json;
 pub use spec::{
@@ -52,7 +56,9 @@ pub trait Bridge: Send + Sized + 'static {
     fn reset(&mut self, env: usize, seed: u64, out: &mut EnvOut<'_>) -> Result<(), BridgeError>;
 
     /// Apply one decision per host slot (`actions` holds `host_slots * action_len` values) and
-    /// advance `env` by one environment step.
+    /// advance `env` by one environment step. A row whose first value is
+    /// [`ACTION_DELEGATE`] is played by the slot's stand-in bot (`Config::stand_in`). The
+    /// bridge reports what each of its bots played with [`EnvOut::taken`].
     fn step(
         &mut self,
         env: usize,

@@ -40,9 +40,14 @@ impl EventSink<'_> {
     }
 }
 
-/// One env's rows: per host slot observation, mask, reward and cost; per env flags and events.
+/// One env's rows: per host slot observation, mask, reward and cost; per env flags and events;
+/// per player slot the action it played (`taken`, steps only).
 #[derive(Debug)]
 pub struct EnvOut<'a> {
+    pub(crate) players: usize,
+    pub(crate) action_len: usize,
+    /// `players * action_len`; empty during resets.
+    pub(crate) taken: &'a mut [i32],
     pub(crate) host_slots: usize,
     pub planes: Planes<'a>,
     pub vector: &'a mut [f32],
@@ -92,6 +97,26 @@ impl EnvOut<'_> {
             reward: &mut self.reward[slot],
             cost: &mut self.cost[slot],
         }
+    }
+
+    /// Where a step reports the action player slot `player` (game order) played this step, in
+    /// the host's encoding: a bridge writes it for every slot one of its bots drove (its own
+    /// slots, and host slots that delegated to their stand-in). Host rows that sent an action
+    /// are filled in by the SDK before the step.
+    ///
+    /// # Panics
+    /// During a reset (nothing is played then), or for a player out of range.
+    pub fn taken(&mut self, player: usize) -> &mut [i32] {
+        assert!(
+            !self.taken.is_empty(),
+            "EnvOut::taken: only a step reports played actions"
+        );
+        assert!(
+            player < self.players,
+            "EnvOut::taken: player {player} out of range"
+        );
+        let a = self.action_len;
+        &mut self.taken[player * a..(player + 1) * a]
     }
 
     pub fn set_terminated(&mut self, value: bool) {

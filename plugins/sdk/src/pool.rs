@@ -4,9 +4,10 @@
 
 use std::ops::Range;
 
+use crate::abi::{ACTION_DELEGATE, ACTION_UNKNOWN};
 use crate::out::{EnvOut, EventSink, Planes};
 use crate::rng::mix_seed;
-use crate::spec::{Dtype, EnvSpec};
+use crate::spec::{Dtype, EnvSpec, SlotDriver};
 use crate::{Bridge, BridgeError, Config, Event};
 
 /// A bridge plus the sizes every call is checked against.
@@ -23,6 +24,13 @@ pub(crate) struct PoolCore<B> {
     nvec: Vec<u32>,
     action_row: usize,
     pub(crate) events_per_env: usize,
+    /// Player slots (all drivers) per env, and the player of each host row.
+    players: usize,
+    row_players: Vec<usize>,
+    /// Per host row: whether a stand-in bot may play it.
+    row_stand_in: Vec<bool>,
+    /// Per player slot: whether a bridge bot drives it (and must report what it played).
+    bot_players: Vec<bool>,
     auto_reset: bool,
     /// The seed of each env's current episode, for auto-reset.
     seeds: Vec<u64>,
@@ -45,6 +53,7 @@ pub(crate) struct Slices<'a> {
     pub(crate) truncated: &'a mut [u8],
     pub(crate) events: &'a mut [Event],
     pub(crate) event_counts: &'a mut [u32],
+    pub(crate) taken: &'a mut [i32],
 }
 
 /// Element counts of every buffer of a pool.
@@ -57,6 +66,7 @@ pub(crate) struct Sizes {
     pub(crate) envs: usize,
     pub(crate) events: usize,
     pub(crate) actions: usize,
+    pub(crate) taken: usize,
 }
 
 impl<B: Bridge> PoolCore<B> {
@@ -65,15 +75,40 @@ impl<B: Bridge> PoolCore<B> {
             return Err(BridgeError::new("num_envs must be at least 1"));
         }
         let config = Config::parse(config)?;
+        let bots = B::describe().bots;
+        if let Some(name) = config
+            .stand_ins
+            .iter()
+            .flatten()
+            .find(|n| !bots.contains(n))
+        {
+            return Err(BridgeError(format!(
+                "config `stand_ins`: unknown bot `{name}` (known: {})",
+                bots.join(", ")
+            )));
+        }
         let bridge = B::create(&config, num_envs)?;
         let spec = bridge.spec().clone();
-        if spec.action.nvec.is_empty() || spec.action.nvec.contains(&0) {
-            return Err(BridgeError::new(
-                "spec: the action nvec is empty or has a 0 component",
-            ));
-        }
+        spec.validate()
+            .map_err(|e| BridgeError(format!("the bridge's spec is invalid: {e}")))?;
         let host_slots = spec.host_slots();
+        let row_players: Vec<usize> = (0..host_slots)
+            .map(|r| spec.host_slot_player(r).unwrap_or(r))
+            .collect();
+        let row_stand_in = row_players
+            .iter()
+            .map(|&p| config.stand_in(p).is_some())
+            .collect();
+        let bot_players = spec
+            .players
+            .iter()
+            .map(|p| matches!(p.driver, SlotDriver::Bridge(_)))
+            .collect();
         Ok(PoolCore {
+            players: spec.players.len(),
+            row_players,
+            row_stand_in,
+            bot_players,
             num_envs,
             host_slots,
             planes_f32: spec.planes.dtype == Dtype::F32,
@@ -103,6 +138,7 @@ impl<B: Bridge> PoolCore<B> {
             envs: self.num_envs,
             events: self.num_envs * self.events_per_env,
             actions: rows * self.action_row,
+            taken: self.num_envs * self.players * self.action_row,
         }
     }
 
@@ -163,9 +199,11 @@ impl<B: Bridge> PoolCore<B> {
         for &id in ids {
             let env = id as usize;
             let acts = &actions[rows(env, self.host_slots * self.action_row)];
-            check_actions(&self.nvec, acts, env)?;
+            self.check_actions(acts, env)?;
             let mut o = env_out(self.layout(), s, env);
+            self.prefill_taken(acts, o.taken);
             self.bridge.step(env, acts, &mut o)?;
+            self.check_taken(acts, o.taken, env)?;
             self.live[env] = !o.is_done();
             if self.auto_reset && o.is_done() {
                 let seed = mix_seed(self.seeds[env]);
@@ -178,8 +216,62 @@ impl<B: Bridge> PoolCore<B> {
         Ok(())
     }
 
+    /// Every value of every row in range, except delegated rows, which only a slot with a
+    /// stand-in may send.
+    fn check_actions(&self, acts: &[i32], env: usize) -> Result<(), BridgeError> {
+        let a = self.action_row;
+        for (slot, row) in acts.chunks(a.max(1)).enumerate() {
+            if row.first() == Some(&ACTION_DELEGATE) {
+                if !self.row_stand_in[slot] {
+                    return Err(BridgeError(format!(
+                        "env {env}: host slot {slot} delegated its action, but the config \
+                         names no stand-in bot for player {}",
+                        self.row_players[slot]
+                    )));
+                }
+                continue;
+            }
+            check_actions(&self.nvec, row, env, slot * a)?;
+        }
+        Ok(())
+    }
+
+    /// Before a step: host rows report the actions they sent; everyone else is unknown until
+    /// the bridge says what its bots chose.
+    fn prefill_taken(&self, acts: &[i32], taken: &mut [i32]) {
+        let a = self.action_row;
+        taken.fill(ACTION_UNKNOWN);
+        for (slot, row) in acts.chunks(a.max(1)).enumerate() {
+            if row.first() != Some(&ACTION_DELEGATE) {
+                let p = self.row_players[slot];
+                taken[p * a..(p + 1) * a].copy_from_slice(row);
+            }
+        }
+    }
+
+    /// After a step: every delegated row was played by its stand-in, who reported a legal
+    /// action in the host's encoding.
+    fn check_taken(&self, acts: &[i32], taken: &[i32], env: usize) -> Result<(), BridgeError> {
+        let a = self.action_row;
+        for (slot, row) in acts.chunks(a.max(1)).enumerate() {
+            if row.first() == Some(&ACTION_DELEGATE) {
+                let p = self.row_players[slot];
+                check_actions(&self.nvec, &taken[p * a..(p + 1) * a], env, 0).map_err(|e| {
+                    BridgeError(format!(
+                        "the stand-in bot of player {p} did not report the action it played \
+                         ({e})"
+                    ))
+                })?;
+            }
+        }
+        let _ = &self.bot_players;
+        Ok(())
+    }
+
     fn layout(&self) -> Layout {
         Layout {
+            players: self.players,
+            action_row: self.action_row,
             host_slots: self.host_slots,
             planes_row: self.planes_row,
             vector_row: self.vector_row,
@@ -191,6 +283,8 @@ impl<B: Bridge> PoolCore<B> {
 
 #[derive(Clone, Copy)]
 struct Layout {
+    players: usize,
+    action_row: usize,
     host_slots: usize,
     planes_row: usize,
     vector_row: usize,
@@ -215,7 +309,12 @@ fn env_out<'s>(l: Layout, s: &'s mut Slices<'_>, env: usize) -> EnvOut<'s> {
     s.terminated[env] = 0;
     s.truncated[env] = 0;
     s.event_counts[env] = 0;
+    let taken = &mut s.taken[rows(env, l.players * l.action_row)];
+    taken.fill(ACTION_UNKNOWN);
     EnvOut {
+        players: l.players,
+        action_len: l.action_row,
+        taken,
         host_slots: l.host_slots,
         planes,
         vector: &mut s.vector[rows(env, l.host_slots * l.vector_row)],
@@ -234,6 +333,8 @@ fn env_out<'s>(l: Layout, s: &'s mut Slices<'_>, env: usize) -> EnvOut<'s> {
 /// Borrowed pieces for resetting a finished env in place: its observation and mask rows, with
 /// scratch reward/cost/flags/events so the step's own values survive.
 struct ResetOut<'o> {
+    players: usize,
+    action_len: usize,
     host_slots: usize,
     planes: Planes<'o>,
     vector: &'o mut [f32],
@@ -248,6 +349,9 @@ impl ResetOut<'_> {
     fn out(&mut self) -> EnvOut<'_> {
         let [term, trunc] = &mut self.flags;
         EnvOut {
+            players: self.players,
+            action_len: self.action_len,
+            taken: &mut [],
             host_slots: self.host_slots,
             planes: match &mut self.planes {
                 Planes::U8(v) => Planes::U8(v),
@@ -273,6 +377,8 @@ fn reset_out<'o>(
     cost: &'o mut [f32],
 ) -> ResetOut<'o> {
     ResetOut {
+        players: o.players,
+        action_len: o.action_len,
         host_slots: o.host_slots,
         planes: match &mut o.planes {
             Planes::U8(v) => Planes::U8(v),
@@ -287,12 +393,14 @@ fn reset_out<'o>(
     }
 }
 
-fn check_actions(nvec: &[u32], acts: &[i32], env: usize) -> Result<(), BridgeError> {
+/// `acts` starts at position `first` of the env's action rows (for the message).
+fn check_actions(nvec: &[u32], acts: &[i32], env: usize, first: usize) -> Result<(), BridgeError> {
     for (i, &a) in acts.iter().enumerate() {
         let n = nvec[i % nvec.len()];
         if a < 0 || a as u32 >= n {
             return Err(BridgeError(format!(
-                "env {env}: action value {a} at position {i} is outside 0..{n}"
+                "env {env}: action value {a} at position {} is outside 0..{n}",
+                first + i
             )));
         }
     }

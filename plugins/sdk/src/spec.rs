@@ -16,9 +16,10 @@ pub struct Describe {
     /// Named maps (`--map`).
     #[serde(default)]
     pub maps: Vec<String>,
-    /// Options accepted in `Config::options`: name → human-readable type/default description.
+    /// Options accepted in `Config::options`, from the bridge's table
+    /// ([`crate::options::describe`]).
     #[serde(default)]
-    pub options: serde_json::Map<String, serde_json::Value>,
+    pub options: Vec<crate::options::OptionDoc>,
 }
 
 /// Who drives a player slot.
@@ -154,6 +155,58 @@ impl EnvSpec {
             .iter()
             .filter(|p| p.driver == SlotDriver::Host)
             .count()
+    }
+
+    /// Check that the spec is self-consistent: plane names and bounds, vector bounds, action
+    /// cells for the layout, action names, a non-empty `nvec` without zeros. Run at every
+    /// pool's creation, so no consumer meets an invalid spec.
+    pub fn validate(&self) -> Result<(), String> {
+        let (p, v, a) = (&self.planes, &self.vector, &self.action);
+        let mut problems = Vec::new();
+        if p.names.len() != p.channels {
+            problems.push(format!(
+                "{} plane names for {} channels",
+                p.names.len(),
+                p.channels
+            ));
+        }
+        if p.low.partial_cmp(&p.high).is_none_or(|o| o.is_gt()) {
+            problems.push(format!("plane bounds {}..{}", p.low, p.high));
+        }
+        if v.low.len() != v.len() || v.high.len() != v.len() {
+            problems.push("vector names/low/high lengths differ".into());
+        }
+        if let Some(i) = (0..v.low.len().min(v.high.len()))
+            .find(|&i| v.low[i].partial_cmp(&v.high[i]).is_none_or(|o| o.is_gt()))
+        {
+            problems.push(format!(
+                "vector bound {i} ({}) is {}..{}",
+                v.names.get(i).map_or("?", |s| s),
+                v.low[i],
+                v.high[i]
+            ));
+        }
+        let want_cells = match a.layout {
+            ActionLayout::Global => 1,
+            ActionLayout::PerCell => p.height * p.width,
+        };
+        if a.cells != want_cells {
+            problems.push(format!(
+                "{:?} action has {} cells, expected {want_cells}",
+                a.layout, a.cells
+            ));
+        }
+        if a.nvec.is_empty() || a.nvec.contains(&0) {
+            problems.push("the action nvec is empty or has a 0 component".into());
+        }
+        if !a.names.is_empty() && a.names.len() != a.nvec.len() {
+            problems.push("action names do not match nvec".into());
+        }
+        if problems.is_empty() {
+            Ok(())
+        } else {
+            Err(problems.join("; "))
+        }
     }
 
     /// Game-order index of the `row_slot`-th host slot.

@@ -176,8 +176,10 @@ fn out_of_range_actions_and_ids_are_refused_by_name() {
         e.0.contains("action value 2") && e.0.contains("0..2"),
         "{e}"
     );
+    let e = p.step(&[0], &[-2, 0]).unwrap_err();
+    assert!(e.0.contains("action value -2"), "{e}");
     let e = p.step(&[0], &[-1, 0]).unwrap_err();
-    assert!(e.0.contains("action value -1"), "{e}");
+    assert!(e.0.contains("names no stand-in bot for player 0"), "{e}");
     let e = p.step(&[5], &[0, 0]).unwrap_err();
     assert!(e.0.contains("env id 5 out of range"), "{e}");
     let e = p.step(&[0], &[0]).unwrap_err();
