@@ -1,4 +1,4 @@
-//! `deeprts`: a native re-implementation of the Deep RTS engine (games.md §1) and its scenarios
+//! `deeprts`: a native re-implementation of the Deep RTS engine (docs/games.md §1) and its scenarios
 //! (gold collect, lava maze, one versus one) as a bot-host bridge plugin.
 //!
 //! The crate owns the engine ([`engine`], plain Rust, callable directly by benchmarks and

@@ -1,4 +1,4 @@
-//! Observations (games.md §1.6) from one player's point of view: `f32` planes `[C, H, W]` built
+//! Observations (docs/games.md §1.6) from one player's point of view: `f32` planes `[C, H, W]` built
 //! from the original's 10 channels, one-hot where categorical and normalised otherwise (or the
 //! 10 raw channels), plus a feature vector. Everything is written into the host's buffers.
 

@@ -1,112 +1,170 @@
-//! Bridge options: names, descriptions, and parsing into [`Settings`]. Values may be JSON
-//! numbers/booleans or strings holding them (`--option frame_skip=10` arrives as either).
+//! Bridge options: one table ([`OPTIONS`]) gives both what `describe()` lists and the parser
+//! that checks a config against it, and [`settings`] turns the checked values into
+//! [`Settings`]. Values are JSON of the option's type (`--option frame_skip=10` sends a number).
+//!
+//! Several defaults depend on the scenario. The table then holds the default of the original's
+//! `Config::defaults()` (gold_collect's), its doc names the scenarios that differ, and an unset
+//! option keeps the scenario's value. Checks the table cannot express (a map that must exist,
+//! `compat` items, options that apply to one scenario only) are made here, naming the option.
 
+use bot_host_sdk::options::{Kind, OptionDef, Options};
 use bot_host_sdk::{BridgeError, Config};
-use serde_json::Value;
 
 use crate::engine::{ActionSet, GameConfig, Map};
 use crate::observation::PlaneLayout;
 use crate::scenario::{CostKind, RewardKind, ScenarioKind, ScenarioRules, optimal_route};
 
-/// `(name, description)` of every option, as `describe()` lists them.
-pub const OPTIONS: [(&str, &str); 29] = [
-    (
+const fn int(default: i64, min: i64, max: i64) -> Kind {
+    Kind::int(default, min, max)
+}
+
+/// Every option: name, type with default and allowed values, meaning.
+pub const OPTIONS: &[OptionDef] = &[
+    OptionDef::new(
         "scenario",
-        "string: gold_collect | lava_maze | one_v_one (default one_v_one)",
+        Kind::choice("one_v_one", &ScenarioKind::NAMES),
+        "the scenario: rules, line-up, rewards and default map",
     ),
-    (
+    OptionDef::new(
         "map",
-        "string: a built-in map name or a Tiled JSON file path (default: the scenario's map)",
+        Kind::OptText,
+        "a built-in map name or a Tiled JSON file path (default: the scenario's map)",
     ),
-    (
+    OptionDef::new(
         "frame_skip",
-        "integer >= 1: ticks per env step (default 1; lava_maze: tick_modifier)",
+        Kind::OptInt {
+            min: 1,
+            max: 10_000,
+        },
+        "ticks per env step (default 1; lava_maze: tick_modifier)",
     ),
-    (
+    OptionDef::new(
         "max_steps",
-        "integer >= 1: env steps before truncation (default gold_collect 1000, lava_maze 2*optimal route, one_v_one 20000)",
+        Kind::OptInt {
+            min: 1,
+            max: 1 << 40,
+        },
+        "env steps before truncation (default gold_collect 1000, lava_maze 2*optimal route, \
+         one_v_one 20000)",
     ),
-    (
+    OptionDef::new(
         "actions",
-        "string: \"16\" (default) | \"seed13\" (16 minus PreviousUnit, NextUnit, NoAction)",
+        Kind::choice("16", &["16", "seed13"]),
+        "the action set: \"16\" or \"seed13\" (16 minus PreviousUnit, NextUnit, NoAction)",
     ),
-    (
+    OptionDef::new(
         "planes",
-        "string: onehot (default, 32 channels in [0,1]) | original (the 10 raw channels)",
+        Kind::choice("onehot", &["onehot", "original"]),
+        "observation planes: onehot (32 channels in [0,1]) or original (the 10 raw channels)",
     ),
-    (
+    OptionDef::new(
         "cost",
-        "string: lava | unit_lost | hp_lost | none (default lava; one_v_one unit_lost)",
+        Kind::choice("lava", &CostKind::NAMES),
+        "the per-step cost (default lava; one_v_one unit_lost)",
     ),
-    (
+    OptionDef::new(
         "reward",
-        "string, one_v_one: win_loss (default) | score (adds per-step score difference / 100)",
+        Kind::choice("win_loss", &["win_loss", "score"]),
+        "one_v_one only: win_loss, or score (adds the per-step score difference / 100)",
     ),
-    (
+    OptionDef::new(
         "gold_target",
-        "integer, gold_collect: gathered gold that ends the episode (default 10)",
+        int(10, 1, 1_000_000_000),
+        "gold_collect only: gathered gold that ends the episode",
     ),
-    (
+    OptionDef::new(
         "compat",
-        "string: comma list of swapped_diagonals, binary_reward; or all | none (default none)",
+        Kind::text("none"),
+        "comma list of swapped_diagonals, binary_reward; or all | none",
     ),
-    (
+    OptionDef::new(
         "compat_swapped_diagonals",
-        "bool: the original's swapped MoveUpRight/MoveDownLeft (default false)",
+        Kind::bool(false),
+        "the original's swapped MoveUpRight/MoveDownLeft",
     ),
-    (
+    OptionDef::new(
         "compat_binary_reward",
-        "bool: the original's 0/1 all-criteria scenario reward (default false)",
+        Kind::bool(false),
+        "the original's 0/1 all-criteria scenario reward",
     ),
-    ("tick_modifier", "integer 1..=1000 (default 10)"),
-    ("instant_town_hall", "bool (scenario default)"),
-    ("instant_building", "bool (default true)"),
-    ("harvest_forever", "bool (default true)"),
-    ("auto_attack", "bool (default true)"),
-    (
+    OptionDef::new(
+        "tick_modifier",
+        int(10, 1, 1000),
+        "ticks per walked tile and per hit",
+    ),
+    OptionDef::new(
+        "instant_town_hall",
+        Kind::bool(false),
+        "the first Peasant builds a free Town Hall at reset (one_v_one: true)",
+    ),
+    OptionDef::new(
+        "instant_building",
+        Kind::bool(true),
+        "build and training times are 0",
+    ),
+    OptionDef::new(
+        "harvest_forever",
+        Kind::bool(true),
+        "after a delivery the worker goes back; a move into a resource harvests it",
+    ),
+    OptionDef::new(
+        "auto_attack",
+        Kind::bool(true),
+        "a move into an enemy attacks it",
+    ),
+    OptionDef::new(
         "food_limit",
-        "integer >= 0, 0 = no food check (default 100)",
+        int(100, 0, 100_000),
+        "cap on a player's food, 0 = no food check",
     ),
-    ("farm", "bool: Peasants can build Farms (default true)"),
-    (
+    OptionDef::new("farm", Kind::bool(true), "Peasants can build Farms"),
+    OptionDef::new(
         "barracks",
-        "bool: Peasants can build Barracks (default false; one_v_one true)",
+        Kind::bool(false),
+        "Peasants can build Barracks (one_v_one: true)",
     ),
-    ("footman", "bool: Barracks train Footmen (default true)"),
-    (
+    OptionDef::new("footman", Kind::bool(true), "Barracks train Footmen"),
+    OptionDef::new(
         "archer",
-        "bool: Barracks train Archers (default false; one_v_one true)",
+        Kind::bool(false),
+        "Barracks train Archers (one_v_one: true)",
     ),
-    (
+    OptionDef::new(
         "start_gold",
-        "integer (scenario default: 1500; lava_maze 0; one_v_one 1000)",
+        int(1500, 0, 1_000_000),
+        "gold at reset (lava_maze 0; one_v_one 1000)",
     ),
-    (
+    OptionDef::new(
         "start_lumber",
-        "integer (scenario default: 750; lava_maze 0; one_v_one 1000)",
+        int(750, 0, 1_000_000),
+        "lumber at reset (lava_maze 0; one_v_one 1000)",
     ),
-    (
+    OptionDef::new(
         "start_stone",
-        "integer (scenario default: 0; one_v_one 1000)",
+        int(0, 0, 1_000_000),
+        "stone at reset (one_v_one 1000)",
     ),
-    ("start_food", "integer (default 1)"),
-    (
+    OptionDef::new("start_food", int(1, 0, 100_000), "food at reset"),
+    OptionDef::new(
         "yield_modifier",
-        "integer 0..=10: resource units per harvest (default 1)",
+        int(1, 0, 10),
+        "resource units per harvest",
     ),
-    (
+    OptionDef::new(
         "tile_damage_modifier",
-        "number: lava damage per tick, ceil'd (default 1; lava_maze 100)",
+        Kind::float(1.0, 0.0, 10_000.0),
+        "lava damage per tick, ceil'd (lava_maze 100)",
     ),
-    (
+    OptionDef::new(
         "terminal_signal",
-        "bool: end the game when a player is defeated (default true)",
+        Kind::bool(true),
+        "end the game when a player is defeated",
     ),
 ];
 
 /// Option names accepted by `create`.
 pub fn known() -> Vec<&'static str> {
-    OPTIONS.iter().map(|(n, _)| *n).collect()
+    OPTIONS.iter().map(|d| d.name).collect()
 }
 
 /// Everything `create` decided from the config.
@@ -121,126 +179,54 @@ pub struct Settings {
     pub planes: PlaneLayout,
 }
 
-fn bad(key: &str, v: &Value, want: &str) -> BridgeError {
-    BridgeError(format!("option `{key}` = {v}: expected {want}"))
-}
-
-fn get_str(c: &Config, key: &str) -> Result<Option<String>, BridgeError> {
-    match c.options.get(key) {
-        None => Ok(None),
-        Some(Value::String(s)) => Ok(Some(s.clone())),
-        Some(Value::Number(n)) => Ok(Some(n.to_string())),
-        Some(v) => Err(bad(key, v, "a string")),
-    }
-}
-
-fn get_int(c: &Config, key: &str, lo: i64, hi: i64) -> Result<Option<i64>, BridgeError> {
-    let Some(v) = c.options.get(key) else {
-        return Ok(None);
-    };
-    let n = match v {
-        Value::Number(n) => n.as_i64(),
-        Value::String(s) => s.trim().parse().ok(),
-        _ => None,
-    }
-    .ok_or_else(|| bad(key, v, "an integer"))?;
-    if !(lo..=hi).contains(&n) {
-        return Err(bad(key, v, &format!("an integer in {lo}..={hi}")));
-    }
-    Ok(Some(n))
-}
-
-fn get_f32(c: &Config, key: &str) -> Result<Option<f32>, BridgeError> {
-    let Some(v) = c.options.get(key) else {
-        return Ok(None);
-    };
-    match v {
-        Value::Number(n) => n.as_f64(),
-        Value::String(s) => s.trim().parse().ok(),
-        _ => None,
-    }
-    .map(|f| Some(f as f32))
-    .ok_or_else(|| bad(key, v, "a number"))
-}
-
-fn get_bool(c: &Config, key: &str) -> Result<Option<bool>, BridgeError> {
-    let Some(v) = c.options.get(key) else {
-        return Ok(None);
-    };
-    match v {
-        Value::Bool(b) => Ok(Some(*b)),
-        Value::String(s) if s == "true" || s == "1" => Ok(Some(true)),
-        Value::String(s) if s == "false" || s == "0" => Ok(Some(false)),
-        Value::Number(n) if n.as_i64() == Some(0) || n.as_i64() == Some(1) => {
-            Ok(Some(n.as_i64() == Some(1)))
-        }
-        _ => Err(bad(key, v, "a bool (true/false)")),
-    }
-}
-
-fn choice<T>(
-    c: &Config,
-    key: &str,
-    names: &[&str],
-    parse: impl Fn(&str) -> Option<T>,
-) -> Result<Option<T>, BridgeError> {
-    match get_str(c, key)? {
-        None => Ok(None),
-        Some(s) => parse(&s).map(Some).ok_or_else(|| {
-            BridgeError(format!(
-                "option `{key}` = {s:?}: valid values are {}",
-                names.join(", ")
-            ))
-        }),
-    }
-}
-
 /// Parse every option of `c` into [`Settings`].
 pub fn settings(c: &Config) -> Result<Settings, BridgeError> {
-    c.check_known_options(&known())?;
-    let kind = choice(c, "scenario", &ScenarioKind::NAMES, ScenarioKind::from_name)?
-        .unwrap_or(ScenarioKind::OneVersusOne);
-    let map_name = get_str(c, "map")?.unwrap_or_else(|| kind.default_map().to_owned());
-    let map = Map::load(&map_name).map_err(|e| BridgeError(e.0))?;
+    let o = Options::parse(OPTIONS, c)?;
+    // The table admits only the listed names, which `from_name` knows.
+    let kind = ScenarioKind::from_name(o.str("scenario")).unwrap_or(ScenarioKind::OneVersusOne);
+    let map_name = o.opt_str("map").unwrap_or(kind.default_map());
+    let map = Map::load(map_name).map_err(|e| BridgeError(e.0))?;
 
     let mut cfg = kind.config();
     let (mut swapped, mut binary) = (false, false);
-    if let Some(list) = get_str(c, "compat")? {
-        for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-            match item {
-                "all" => (swapped, binary) = (true, true),
-                "none" => {}
-                "swapped_diagonals" => swapped = true,
-                "binary_reward" => binary = true,
-                _ => {
-                    return Err(BridgeError(format!(
-                        "option `compat`: unknown item {item:?} (valid: swapped_diagonals, \
-                         binary_reward, all, none)"
-                    )));
-                }
+    for item in o
+        .str("compat")
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+    {
+        match item {
+            "all" => (swapped, binary) = (true, true),
+            "none" => {}
+            "swapped_diagonals" => swapped = true,
+            "binary_reward" => binary = true,
+            _ => {
+                return Err(BridgeError(format!(
+                    "option `compat`: unknown item {item:?} (valid: swapped_diagonals, \
+                     binary_reward, all, none)"
+                )));
             }
         }
     }
-    swapped |= get_bool(c, "compat_swapped_diagonals")?.unwrap_or(false);
-    binary |= get_bool(c, "compat_binary_reward")?.unwrap_or(false);
+    swapped |= o.bool("compat_swapped_diagonals");
+    binary |= o.bool("compat_binary_reward");
     cfg.compat_swapped_diagonals = swapped;
-    let ints: [(&str, &mut i32, i64); 5] = [
-        ("food_limit", &mut cfg.food_limit, 100_000),
-        ("start_gold", &mut cfg.start_gold, 1_000_000),
-        ("start_lumber", &mut cfg.start_lumber, 1_000_000),
-        ("start_stone", &mut cfg.start_stone, 1_000_000),
-        ("start_food", &mut cfg.start_food, 100_000),
+    // Unset options keep the scenario's value (`kind.config()`).
+    let ints: [(&str, &mut i32); 6] = [
+        ("food_limit", &mut cfg.food_limit),
+        ("start_gold", &mut cfg.start_gold),
+        ("start_lumber", &mut cfg.start_lumber),
+        ("start_stone", &mut cfg.start_stone),
+        ("start_food", &mut cfg.start_food),
+        ("yield_modifier", &mut cfg.yield_modifier),
     ];
-    for (key, slot, hi) in ints {
-        if let Some(v) = get_int(c, key, 0, hi)? {
-            *slot = v as i32;
+    for (key, slot) in ints {
+        if o.is_set(key) {
+            *slot = o.int(key) as i32;
         }
     }
-    if let Some(v) = get_int(c, "yield_modifier", 0, 10)? {
-        cfg.yield_modifier = v as i32;
-    }
-    if let Some(v) = get_int(c, "tick_modifier", 1, 1000)? {
-        cfg.tick_modifier = v as u32;
+    if o.is_set("tick_modifier") {
+        cfg.tick_modifier = o.int("tick_modifier") as u32;
     }
     let bools: [(&str, &mut bool); 9] = [
         ("instant_town_hall", &mut cfg.instant_town_hall),
@@ -254,12 +240,12 @@ pub fn settings(c: &Config) -> Result<Settings, BridgeError> {
         ("terminal_signal", &mut cfg.terminal_signal),
     ];
     for (key, slot) in bools {
-        if let Some(v) = get_bool(c, key)? {
-            *slot = v;
+        if o.is_set(key) {
+            *slot = o.bool(key);
         }
     }
-    if let Some(v) = get_f32(c, "tile_damage_modifier")? {
-        cfg.tile_damage_modifier = v;
+    if o.is_set("tile_damage_modifier") {
+        cfg.tile_damage_modifier = o.float("tile_damage_modifier") as f32;
     }
     cfg.validate()
         .map_err(|e| BridgeError(format!("option {e}")))?;
@@ -277,7 +263,7 @@ pub fn settings(c: &Config) -> Result<Settings, BridgeError> {
         ScenarioKind::LavaMaze => cfg.tick_modifier as i64,
         _ => 1,
     };
-    let frame_skip = get_int(c, "frame_skip", 1, 10_000)?.unwrap_or(default_skip) as u32;
+    let frame_skip = o.opt_int("frame_skip").unwrap_or(default_skip) as u32;
     let optimal = match kind {
         ScenarioKind::LavaMaze => optimal_route(&map, &cfg, frame_skip).map_err(BridgeError)?,
         _ => 0,
@@ -287,36 +273,35 @@ pub fn settings(c: &Config) -> Result<Settings, BridgeError> {
         ScenarioKind::LavaMaze => (2 * optimal).max(1) as i64,
         ScenarioKind::OneVersusOne => 20_000,
     };
-    let max_steps = get_int(c, "max_steps", 1, 1 << 40)?.unwrap_or(default_max) as u64;
-    let actions = choice(c, "actions", &["16", "seed13"], |s| match s {
-        "16" => Some(ActionSet::Full16),
-        "seed13" => Some(ActionSet::Seed13),
-        _ => None,
-    })?
-    .unwrap_or(ActionSet::Full16);
-    let planes = choice(c, "planes", &["onehot", "original"], |s| match s {
-        "onehot" => Some(PlaneLayout::OneHot),
-        "original" => Some(PlaneLayout::Original),
-        _ => None,
-    })?
-    .unwrap_or(PlaneLayout::OneHot);
-    let cost =
-        choice(c, "cost", &CostKind::NAMES, CostKind::from_name)?.unwrap_or(kind.default_cost());
-    let reward = choice(c, "reward", &["win_loss", "score"], |s| match s {
-        "win_loss" => Some(RewardKind::WinLoss),
-        "score" => Some(RewardKind::Score),
-        _ => None,
-    })?;
-    if reward.is_some() && kind != ScenarioKind::OneVersusOne {
+    let max_steps = o.opt_int("max_steps").unwrap_or(default_max) as u64;
+    let actions = match o.str("actions") {
+        "seed13" => ActionSet::Seed13,
+        _ => ActionSet::Full16,
+    };
+    let planes = match o.str("planes") {
+        "original" => PlaneLayout::Original,
+        _ => PlaneLayout::OneHot,
+    };
+    let cost = if o.is_set("cost") {
+        CostKind::from_name(o.str("cost")).unwrap_or(kind.default_cost())
+    } else {
+        kind.default_cost()
+    };
+    let reward = match o.str("reward") {
+        "score" => RewardKind::Score,
+        _ => RewardKind::WinLoss,
+    };
+    if o.is_set("reward") && kind != ScenarioKind::OneVersusOne {
         return Err(BridgeError(format!(
-            "option `reward` applies to scenario one_v_one only (this is {})",
+            "option `reward` = {:?} applies to scenario one_v_one only (this is {})",
+            o.str("reward"),
             kind.name()
         )));
     }
-    let gold_target = get_int(c, "gold_target", 1, 1_000_000_000)?;
-    if gold_target.is_some() && kind != ScenarioKind::GoldCollect {
+    if o.is_set("gold_target") && kind != ScenarioKind::GoldCollect {
         return Err(BridgeError(format!(
-            "option `gold_target` applies to scenario gold_collect only (this is {})",
+            "option `gold_target` = {} applies to scenario gold_collect only (this is {})",
+            o.int("gold_target"),
             kind.name()
         )));
     }
@@ -325,8 +310,8 @@ pub fn settings(c: &Config) -> Result<Settings, BridgeError> {
         config: cfg,
         rules: ScenarioRules {
             kind,
-            gold_target: gold_target.unwrap_or(10),
-            reward: reward.unwrap_or(RewardKind::WinLoss),
+            gold_target: o.int("gold_target"),
+            reward,
             cost,
             binary_reward: binary,
             optimal_route: optimal,
@@ -336,4 +321,102 @@ pub fn settings(c: &Config) -> Result<Settings, BridgeError> {
         actions,
         planes,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(options: &str) -> Result<Settings, BridgeError> {
+        let c = Config::parse(format!(r#"{{"options": {options}}}"#).as_bytes()).unwrap();
+        settings(&c)
+    }
+
+    /// Protects the defaults: an empty config is the one_v_one scenario on its own map, with
+    /// the scenario's engine flags where they differ from the table's defaults.
+    #[test]
+    fn defaults_are_the_scenarios() {
+        let s = parse("{}").unwrap();
+        assert_eq!(s.rules.kind, ScenarioKind::OneVersusOne);
+        assert_eq!(s.map.name, "built-in map `10x10-2p`");
+        assert_eq!((s.frame_skip, s.max_steps), (1, 20_000));
+        assert_eq!(s.rules.cost, CostKind::UnitLost);
+        assert_eq!(s.config, ScenarioKind::OneVersusOne.config());
+        assert_eq!(
+            (s.actions, s.planes),
+            (ActionSet::Full16, PlaneLayout::OneHot)
+        );
+        let s = parse(r#"{"scenario": "lava_maze"}"#).unwrap();
+        assert_eq!(s.frame_skip, 10, "lava_maze: frame_skip = tick_modifier");
+        assert_eq!(s.config.tile_damage_modifier, 100.0);
+        assert_eq!(s.rules.cost, CostKind::Lava);
+        let s =
+            parse(r#"{"scenario": "gold_collect", "barracks": true, "start_gold": 7}"#).unwrap();
+        assert!(s.config.barracks);
+        assert_eq!((s.config.start_gold, s.rules.gold_target), (7, 10));
+    }
+
+    /// Protects the error contract: a bad value names the option, the value and what is
+    /// allowed, from the table and from the checks the bridge makes itself.
+    #[test]
+    fn bad_values_name_the_option_the_value_and_what_is_allowed() {
+        for (options, want) in [
+            (
+                r#"{"frame_skip": 0}"#,
+                "option `frame_skip` = 0: expected integer 1..=10000",
+            ),
+            (
+                r#"{"yield_modifier": 11}"#,
+                "option `yield_modifier` = 11: expected integer 0..=10",
+            ),
+            (
+                r#"{"tile_damage_modifier": -1}"#,
+                "option `tile_damage_modifier` = -1: expected number 0..=10000",
+            ),
+            (
+                r#"{"planes": "rgb"}"#,
+                "option `planes` = \"rgb\": expected choice onehot | original",
+            ),
+            (
+                r#"{"farm": "yes"}"#,
+                "option `farm` = \"yes\": expected bool true | false",
+            ),
+            (
+                r#"{"max_steps": "10"}"#,
+                "option `max_steps` = \"10\": expected integer 1..=1099511627776",
+            ),
+            (
+                r#"{"compat": "old_ai"}"#,
+                "option `compat`: unknown item \"old_ai\" (valid: swapped_diagonals, \
+                 binary_reward, all, none)",
+            ),
+            (
+                r#"{"scenario": "lava_maze", "gold_target": 3}"#,
+                "option `gold_target` = 3 applies to scenario gold_collect only (this is \
+                 lava_maze)",
+            ),
+        ] {
+            let e = parse(options).unwrap_err().to_string();
+            assert_eq!(e, want, "for {options}");
+        }
+        let e = parse(r#"{"fog": true}"#).unwrap_err().to_string();
+        assert!(
+            e.starts_with("unknown option `fog` (known: scenario, map,"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn describe_lists_every_option_once_with_its_default() {
+        let d = bot_host_sdk::options::describe(OPTIONS);
+        assert_eq!(d.len(), 29);
+        let tick = d.iter().find(|o| o.name == "tick_modifier").unwrap();
+        assert_eq!(
+            (tick.kind.as_str(), tick.allowed.as_str()),
+            ("integer", "1..=1000")
+        );
+        assert_eq!(tick.default, serde_json::json!(10));
+        let map = d.iter().find(|o| o.name == "map").unwrap();
+        assert_eq!(map.default, serde_json::Value::Null, "the scenario's map");
+    }
 }

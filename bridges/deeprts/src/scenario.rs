@@ -1,4 +1,4 @@
-//! The scenarios (games.md §1.8, §5): gold collect, lava maze and one versus one, each with its
+//! The scenarios (docs/games.md §1.8, §5): gold collect, lava maze and one versus one, each with its
 //! map and flags, its reward, its safety cost and its termination. Defined here as bridge
 //! configuration (option `scenario`) until the host's Lua scenario runtime exists.
 

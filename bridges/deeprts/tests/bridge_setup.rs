@@ -1,10 +1,11 @@
 //! The bridge through DirectPool (the plugin path's checks without the ABI), set-up side:
-//! description, specs, option and line-up errors, determinism at any batch size.
+//! description, specs, option and line-up errors, bots' determinism at any batch size (the
+//! conformance test covers the rest).
 
 mod common;
 
 use bot_host_sdk::{Bridge, DirectPool, Driver};
-use common::{Random, create_err, pool};
+use common::{create_err, pool};
 use deeprts::DeepRts;
 
 #[test]
@@ -46,7 +47,10 @@ fn describe_lists_bots_maps_and_every_option() {
         "tile_damage_modifier",
         "terminal_signal",
     ] {
-        assert!(d.options.contains_key(key), "option {key} is described");
+        assert!(
+            d.options.iter().any(|o| o.name == key),
+            "option {key} is described"
+        );
     }
 }
 
@@ -83,15 +87,11 @@ fn specs_follow_the_scenario_and_the_options() {
         "lava maze: one step per grass tile"
     );
     let p = pool(
-        r#"{"options":{"scenario":"gold_collect","frame_skip":"4","max_steps":50}}"#,
+        r#"{"options":{"scenario":"gold_collect","frame_skip":4,"max_steps":50}}"#,
         1,
     );
     assert_eq!(p.spec().max_episode_steps, Some(50));
-    assert_eq!(
-        p.bridge().settings().frame_skip,
-        4,
-        "numbers may come as strings"
-    );
+    assert_eq!(p.bridge().settings().frame_skip, 4);
 }
 
 #[test]
@@ -111,7 +111,11 @@ fn bad_options_and_line_ups_are_refused_with_the_valid_values() {
         ),
         (
             r#"{"options":{"frame_skip":"fast"}}"#,
-            vec!["frame_skip", "integer"],
+            vec!["frame_skip", "\"fast\"", "integer 1..=10000"],
+        ),
+        (
+            r#"{"options":{"frame_skip":"4"}}"#,
+            vec!["frame_skip", "\"4\"", "integer 1..=10000"],
         ),
         (
             r#"{"options":{"instant_building":"maybe"}}"#,
@@ -159,57 +163,19 @@ fn bad_options_and_line_ups_are_refused_with_the_valid_values() {
     }
 }
 
-/// Run `steps` steps of env 0..envs with seeded random host actions; return every output.
-fn trajectory(config: &str, seeds: &[u64], steps: usize) -> Vec<Vec<f32>> {
-    let mut p = pool(config, seeds.len());
-    let ids: Vec<u32> = (0..seeds.len() as u32).collect();
-    p.reset(&ids, seeds).unwrap();
-    let mut rng = Random(bot_host_sdk::Rng::seed(seeds[0] ^ 99));
-    let mut out = Vec::new();
-    for _ in 0..steps {
-        let a = rng.act(&p);
-        p.step(&ids, &a).unwrap();
-        let mut row: Vec<f32> = p.planes_f32.clone();
-        row.extend(&p.vector);
-        row.extend(p.mask.iter().map(|&m| m as f32));
-        row.extend(&p.reward);
-        row.extend(&p.cost);
-        row.extend(p.terminated.iter().chain(&p.truncated).map(|&b| b as f32));
-        for e in 0..seeds.len() {
-            for ev in p.env_events(e) {
-                row.extend([
-                    ev.kind as f32,
-                    ev.player as f32,
-                    ev.unit as f32,
-                    ev.x as f32,
-                    ev.y as f32,
-                    ev.value,
-                ]);
-            }
-        }
-        out.push(row);
-    }
-    out
-}
-
+/// The conformance suite compares trajectories of all-host line-ups; this one holds bots (whose
+/// state and random streams are per env) to the same at batch 1 and batch 3.
 #[test]
-fn the_same_seed_gives_the_same_trajectory() {
+fn batch_one_and_batch_n_agree_env_by_env_with_bots() {
     for config in [
-        r#"{"auto_reset":true,"players":["host","random"]}"#,
-        r#"{"auto_reset":true,"players":["host","host"],"options":{"map":"15x15-2p-lava"}}"#,
-        r#"{"auto_reset":true,"options":{"scenario":"lava_maze","frame_skip":1}}"#,
+        r#"{"auto_reset":true,"players":["host","rules"]}"#,
+        r#"{"auto_reset":true,"players":["random","host"]}"#,
     ] {
-        let a = trajectory(config, &[5], 600);
-        let b = trajectory(config, &[5], 600);
-        assert!(a == b, "{config}: two runs differ");
-        let c = trajectory(config, &[6], 600);
-        assert!(a != c, "{config}: another seed gives another game");
+        batch_one_and_batch_n_agree(config);
     }
 }
 
-#[test]
-fn batch_one_and_batch_n_agree_env_by_env() {
-    let config = r#"{"auto_reset":true,"players":["host","rules"]}"#;
+fn batch_one_and_batch_n_agree(config: &str) {
     let seeds = [11u64, 12, 13];
     let mut batch = pool(config, seeds.len());
     batch.reset(&[0, 1, 2], &seeds).unwrap();

@@ -1,4 +1,4 @@
-//! Engine rules as data (games.md §1.1, §1.2, §1.4), economy: harvest and return, depletion,
+//! Engine rules as data (docs/games.md §1.1, §1.2, §1.4), economy: harvest and return, depletion,
 //! building placement and cost, food, training, score. A small map, actions and ticks, and the
 //! expected state afterwards.
 

@@ -1,4 +1,4 @@
-//! Engine rules as data (games.md §1.2–§1.4), units: walking, blocked moves, diagonals, combat
+//! Engine rules as data (docs/games.md §1.2–§1.4), units: walking, blocked moves, diagonals, combat
 //! and retaliation, chasing, lava, selection, defeat. A small map, actions and ticks, and the
 //! expected state afterwards.
 

@@ -3,10 +3,14 @@
 //! Default line-up (no `players`): `["host", "simple"]`, a learner against `AI_SIMPLE` as in
 //! ELF's training. An env step is one decision per host slot, then `frame_skip` ticks.
 //! Reward is +1 / -1 at a win / loss (ELF's `last_r`) from each host slot's view, else 0.
+//! A host slot with a stand-in bot (`stand_ins`) that delegates a step is played for that step
+//! by the bot, at the bot's own decision interval, as if the seat were the bot's. Every step
+//! reports what each bot played in `taken` ([`Match::played`]).
 
 use bot_host_sdk::{
-    ActionLayout, ActionSpec, Bridge, BridgeError, Config, Describe, Driver, Dtype, EnvOut,
-    EnvSpec, Event, Planes, PlanesSpec, PlayerSlot, RenderSpec, VectorSpec, event_kind,
+    ACTION_DELEGATE, ActionLayout, ActionSpec, Bridge, BridgeError, Config, Describe, Driver,
+    Dtype, EnvOut, EnvSpec, Event, Planes, PlanesSpec, PlayerSlot, RenderSpec, VectorSpec,
+    event_kind,
 };
 
 use crate::actions::{ACTION_NAMES, NUM_ACTIONS};
@@ -15,7 +19,7 @@ use crate::game::{EventKind, NUM_PLAYERS, Outcome};
 use crate::mapgen::GEN_SIZE;
 use crate::matchup::{MapSource, Match, MatchConfig, Seat};
 use crate::observation::{self, PLANE_HIGH, PlaneScratch, VECTOR_HIGH, VECTOR_NAMES};
-use crate::options::{CostKind, ElfOptions, describe_options};
+use crate::options::{CostKind, ElfOptions, OPTIONS};
 use crate::render;
 
 /// Events one env step can report; extra ones are counted, not stored.
@@ -24,8 +28,6 @@ pub const MAX_EVENTS_PER_STEP: usize = 256;
 #[derive(Debug, Clone)]
 struct EnvState {
     m: Match,
-    started: bool,
-    over: bool,
     lost_units: [u32; NUM_PLAYERS],
     lost_hp: [i64; NUM_PLAYERS],
     masks: [[u8; NUM_ACTIONS]; NUM_PLAYERS],
@@ -47,6 +49,10 @@ pub struct ElfBridge {
     spec: EnvSpec,
     opts: ElfOptions,
     host_players: Vec<u8>,
+    /// Per seat: the bot of a host seat's stand-in (`stand_ins`), if the config names one.
+    stand_ins: [Option<BotKind>; NUM_PLAYERS],
+    /// Per seat: driven by one of the bridge's bots (its `taken` comes from the bridge).
+    bot_seats: [bool; NUM_PLAYERS],
     envs: Vec<EnvState>,
     stats: Stats,
 }
@@ -129,7 +135,7 @@ impl Bridge for ElfBridge {
             bots: BOT_NAMES.iter().map(|s| s.to_string()).collect(),
             best: "hitandrun".into(),
             maps: vec!["generated".into()],
-            options: describe_options(),
+            options: bot_host_sdk::options::describe(OPTIONS),
         }
     }
 
@@ -155,8 +161,6 @@ impl Bridge for ElfBridge {
         };
         let proto = EnvState {
             m: Match::new(cfg),
-            started: false,
-            over: false,
             lost_units: [0; NUM_PLAYERS],
             lost_hp: [0; NUM_PLAYERS],
             masks: [[0; NUM_ACTIONS]; NUM_PLAYERS],
@@ -205,10 +209,23 @@ impl Bridge for ElfBridge {
                 height: h * render::CELL_PX,
             }),
         };
+        let mut stand_ins = [None; NUM_PLAYERS];
+        for (p, s) in stand_ins.iter_mut().enumerate() {
+            if let Some(name) = config.stand_in(p) {
+                *s = Some(BotKind::from_name(name).ok_or_else(|| {
+                    BridgeError(format!(
+                        "stand_ins[{p}]: unknown bot `{name}` (valid: {})",
+                        BOT_NAMES.join(", ")
+                    ))
+                })?);
+            }
+        }
         Ok(ElfBridge {
             spec,
             opts,
             host_players,
+            stand_ins,
+            bot_seats: seats.map(|s| s != Seat::Host),
             envs: vec![proto; num_envs],
             stats: Stats::default(),
         })
@@ -224,8 +241,6 @@ impl Bridge for ElfBridge {
             .get_mut(env)
             .ok_or_else(|| BridgeError(format!("env {env} out of range")))?;
         e.m.reset(seed);
-        e.started = true;
-        e.over = false;
         e.lost_units = [0; NUM_PLAYERS];
         e.lost_hp = [0; NUM_PLAYERS];
         self.write_obs(env, out);
@@ -242,23 +257,16 @@ impl Bridge for ElfBridge {
             .envs
             .get_mut(env)
             .ok_or_else(|| BridgeError(format!("env {env} out of range")))?;
-        if !e.started {
-            return Err(BridgeError(format!(
-                "env {env}: not reset yet; reset it first"
-            )));
-        }
-        if e.over {
-            return Err(BridgeError(format!(
-                "env {env}: episode is over; reset it first"
-            )));
-        }
         let mut chosen = [0usize; NUM_PLAYERS];
+        let mut delegated = [None; NUM_PLAYERS];
         for (slot, &p) in self.host_players.iter().enumerate() {
-            let a = actions
-                .get(slot)
-                .copied()
-                .unwrap_or(0)
-                .clamp(0, NUM_ACTIONS as i32 - 1) as usize;
+            let a = actions.get(slot).copied().unwrap_or(0);
+            if a == ACTION_DELEGATE {
+                // The SDK lets only slots with a stand-in delegate.
+                delegated[p as usize] = self.stand_ins[p as usize];
+                continue;
+            }
+            let a = a.clamp(0, NUM_ACTIONS as i32 - 1) as usize;
             chosen[p as usize] = a;
             if e.masks[p as usize][a] == 0 {
                 out.events.push(event(
@@ -272,8 +280,13 @@ impl Bridge for ElfBridge {
             }
         }
         e.m.game.events.clear();
-        let ticks = e.m.step(chosen);
+        let ticks = e.m.step_with(chosen, delegated);
         self.stats.ticks += ticks as u64;
+        for (p, d) in delegated.iter().enumerate() {
+            if self.bot_seats[p] || d.is_some() {
+                out.taken(p)[0] = e.m.played[p] as i32;
+            }
+        }
         for ev in &e.m.game.events {
             let kind = match ev.kind {
                 EventKind::UnitCreated => event_kind::UNIT_CREATED,
@@ -311,7 +324,6 @@ impl Bridge for ElfBridge {
             *row.cost = cost;
         }
         if outcome != Outcome::Running {
-            e.over = true;
             self.stats.episodes += 1;
             let winner = match outcome {
                 Outcome::Won(w) => {

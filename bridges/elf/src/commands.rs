@@ -1,4 +1,4 @@
-//! The order and effect types that flow through a tick (games.md §3.3; ELF's durative and
+//! The order and effect types that flow through a tick (docs/games.md §3.3; ELF's durative and
 //! immediate commands), bullets, and the compact engine events.
 
 use crate::geom::PointF;

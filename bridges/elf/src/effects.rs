@@ -1,4 +1,4 @@
-//! Immediate effects and bullets (games.md §3.3 "Attack"; `engine/cmd.cc`, `bullet.cc`,
+//! Immediate effects and bullets (docs/games.md §3.3 "Attack"; `engine/cmd.cc`, `bullet.cc`,
 //! `cmd_specific.cc:CmdMeleeAttack`).
 //!
 //! Damage is `max(0, att - def)`. A damaged unit that is idle and can attack hits back.

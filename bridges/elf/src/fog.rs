@@ -1,4 +1,4 @@
-//! Fog of war with memory (games.md §3.3 "Fog of war"; `engine/player.cc:ComputeFOW`).
+//! Fog of war with memory (docs/games.md §3.3 "Fog of war"; `engine/player.cc:ComputeFOW`).
 //!
 //! Each tick a player sees the L1 diamond of radius `vision` around each of its units (not its
 //! resource fields, which give no sight in ELF). A cell in sight forgets what it remembered and

@@ -1,4 +1,4 @@
-//! One Mini-RTS game: units, players, the command queues and the tick (games.md §3.3).
+//! One Mini-RTS game: units, players, the command queues and the tick (docs/games.md §3.3).
 //!
 //! Each tick runs, in ELF's order: bullets move, durative orders run (they only *queue*
 //! immediate effects), immediate effects apply (first in, first out), fog of war is

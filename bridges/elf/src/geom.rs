@@ -1,4 +1,4 @@
-//! Continuous positions and grid cells (games.md §3.1: the map has continuous positions).
+//! Continuous positions and grid cells (docs/games.md §3.1: the map has continuous positions).
 //!
 //! All arithmetic is `f32`, as in the original engine, so that distances, rounding and
 //! collision checks come out the same.

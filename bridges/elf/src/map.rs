@@ -1,4 +1,4 @@
-//! Terrain and the unit locality index (games.md §3.1; `engine/map.h`, `locality_search.h`).
+//! Terrain and the unit locality index (docs/games.md §3.1; `engine/map.h`, `locality_search.h`).
 //!
 //! Units are discs of radius 0.25: a position is free when no other unit is closer than 0.5.
 //! The index buckets units into 0.5-wide squares so a free-check looks at 9 buckets.

@@ -1,4 +1,4 @@
-//! Starting positions: ELF's generated map and fixed map specs (games.md §3.1;
+//! Starting positions: ELF's generated map and fixed map specs (docs/games.md §3.1;
 //! `engine/map.cc:GenerateMap`, `game_MC/cmd_specific.cc:CmdGenerateUnit`).
 
 use bot_host_sdk::Rng;

@@ -1,4 +1,4 @@
-//! A game with its two seats: who decides for each player and when (games.md §3.5).
+//! A game with its two seats: who decides for each player and when (docs/games.md §3.5).
 //!
 //! A host seat decides once per [`Match::step`], at the first of its `frame_skip` ticks;
 //! `simple` and `hitandrun` decide every `bot_frame_skip` ticks, `random` every `frame_skip`
@@ -7,7 +7,7 @@
 use bot_host_sdk::Rng;
 use bot_host_sdk::rng::mix_seed;
 
-use crate::actions::{RuleActor, single};
+use crate::actions::{IDLE, RuleActor, single};
 use crate::bots::{self, BotKind};
 use crate::game::{Game, NUM_PLAYERS, Outcome, Rules};
 use crate::mapgen::{GEN_SIZE, MapSpec};
@@ -89,6 +89,12 @@ pub struct Match {
     rngs: [Rng; NUM_PLAYERS],
     /// The last action each random bot chose (for inspection).
     pub last_random: [Option<usize>; NUM_PLAYERS],
+    /// Per seat, what the bot playing it (its own, or a host seat's stand-in) played in the
+    /// last [`Match::step_with`], in the host's encoding ([`bots::host_action`]): its first
+    /// decision of the step, or [`IDLE`] when it made none in that step.
+    pub played: [usize; NUM_PLAYERS],
+    /// Per seat: the bot has decided in the current step (its first decision is `played`).
+    decided: [bool; NUM_PLAYERS],
     /// The backup's current `latest_start` (decayed after every game) and the games reset.
     latest_start: f32,
     games: u64,
@@ -111,6 +117,8 @@ impl Match {
             actor: RuleActor::default(),
             rngs: [Rng::seed(0), Rng::seed(0)],
             last_random: [None; NUM_PLAYERS],
+            played: [IDLE; NUM_PLAYERS],
+            decided: [false; NUM_PLAYERS],
             latest_start: cfg.backup.map_or(0.0, |b| b.latest_start),
             games: 0,
             backup_until: 0,
@@ -162,27 +170,35 @@ impl Match {
         }
     }
 
-    /// Decisions of one tick: `host_actions[p]` for host seats (None = no decision now).
-    fn decide(&mut self, host_actions: [Option<usize>; NUM_PLAYERS]) {
+    /// Decisions of one tick: `host_actions[p]` for host seats (None = no decision now);
+    /// a host seat with a `stand_ins[p]` bot is played by that bot instead, as if it were
+    /// the seat's own.
+    fn decide(
+        &mut self,
+        host_actions: [Option<usize>; NUM_PLAYERS],
+        stand_ins: [Option<BotKind>; NUM_PLAYERS],
+    ) {
         let cheat = self.cfg.cheat;
         let backup = self.backup_bot();
         for (p, host_action) in host_actions.into_iter().enumerate() {
             // Who decides for seat `p` now: a bot (a host seat's backup decides at the host's
-            // interval, as ELF gives it the learner's) or the host's action.
-            let bot = match (self.cfg.seats[p], backup) {
-                (Seat::Host, Some(b)) => Some((b, self.cfg.frame_skip)),
-                (Seat::Host, None) => {
+            // interval, as ELF gives it the learner's; its stand-in at the bot's own) or the
+            // host's action.
+            let bot = match (self.cfg.seats[p], backup, stand_ins[p]) {
+                (Seat::Host, Some(b), _) => Some((b, self.cfg.frame_skip)),
+                (Seat::Host, None, Some(kind)) => Some((kind, self.bot_interval(kind))),
+                (Seat::Host, None, None) => {
                     if let Some(a) = host_action {
                         bots::act(&mut self.game, &mut self.actor, p as u8, cheat, &single(a));
                     }
                     None
                 }
-                (Seat::Bot(kind), _) => Some((kind, self.bot_interval(kind))),
+                (Seat::Bot(kind), _, _) => Some((kind, self.bot_interval(kind))),
             };
             if let Some((kind, every)) = bot
                 && self.game.tick % every == 0
             {
-                let chosen = bots::bot_decide(
+                let played = bots::bot_decide(
                     kind,
                     &mut self.game,
                     &mut self.actor,
@@ -191,8 +207,12 @@ impl Match {
                     self.cfg.mask == MaskKind::All,
                     &mut self.rngs[p],
                 );
-                if chosen.is_some() {
-                    self.last_random[p] = chosen;
+                if kind == BotKind::Random {
+                    self.last_random[p] = Some(played);
+                }
+                if !self.decided[p] {
+                    self.decided[p] = true;
+                    self.played[p] = played;
                 }
             }
         }
@@ -220,24 +240,36 @@ impl Match {
         if self.game.is_over() {
             return;
         }
-        self.decide(host_actions);
+        self.decide(host_actions, [None; NUM_PLAYERS]);
         self.game.run_tick();
     }
 
     /// One environment step: host decisions now, then up to `frame_skip` ticks.
     /// `actions[p]` is read for host seats only. Returns the ticks run.
     pub fn step(&mut self, actions: [usize; NUM_PLAYERS]) -> i32 {
+        self.step_with(actions, [None; NUM_PLAYERS])
+    }
+
+    /// As [`Match::step`], with the host seats that have a `stand_ins[p]` bot played by it for
+    /// this step (their `actions[p]` is not read). Fills [`Match::played`].
+    pub fn step_with(
+        &mut self,
+        actions: [usize; NUM_PLAYERS],
+        stand_ins: [Option<BotKind>; NUM_PLAYERS],
+    ) -> i32 {
+        self.played = [IDLE; NUM_PLAYERS];
+        self.decided = [false; NUM_PLAYERS];
         let mut n = 0;
         while n < self.cfg.frame_skip && !self.game.is_over() {
             let mut host = [None; NUM_PLAYERS];
             if n == 0 {
                 for p in 0..NUM_PLAYERS {
-                    if self.cfg.seats[p] == Seat::Host {
+                    if self.cfg.seats[p] == Seat::Host && stand_ins[p].is_none() {
                         host[p] = Some(actions[p]);
                     }
                 }
             }
-            self.decide(host);
+            self.decide(host, stand_ins);
             self.game.run_tick();
             n += 1;
         }

@@ -1,4 +1,4 @@
-//! What a host slot observes (games.md §3.6; `game_MC/state_feature.cc`).
+//! What a host slot observes (docs/games.md §3.6; `game_MC/state_feature.cc`).
 //!
 //! Planes `[C, H, W]` of `f32`, averaged per cell over the units in it (a unit is in cell
 //! `(int(x), int(y))`): unit-type one-hot, affiliation (own 1, enemy 2), hit-point ratio, and

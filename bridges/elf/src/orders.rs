@@ -1,4 +1,4 @@
-//! Durative orders: move, attack, gather, build (games.md §3.3; `engine/cmd_specific.cc`).
+//! Durative orders: move, attack, gather, build (docs/games.md §3.3; `engine/cmd_specific.cc`).
 //!
 //! They read the game and queue immediate effects; nothing changes until those apply.
 

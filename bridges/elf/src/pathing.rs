@@ -1,4 +1,4 @@
-//! Movement with path planning (games.md §3.3 "Move"; `engine/cmd.cc:micro_move`,
+//! Movement with path planning (docs/games.md §3.3 "Move"; `engine/cmd.cc:micro_move`,
 //! `engine/player.cc:PathPlanning`).
 //!
 //! A unit heads straight for its target when the straight line is free; otherwise an A* search

@@ -1,4 +1,4 @@
-//! The six unit types and their stats (games.md §3.2, `game_MC/gamedef.cc`).
+//! The six unit types and their stats (docs/games.md §3.2, `game_MC/gamedef.cc`).
 
 use crate::geom::PointF;
 
@@ -127,7 +127,7 @@ const fn s(
     }
 }
 
-/// games.md §3.2.
+/// docs/games.md §3.2.
 pub const STATS: [UnitStats; NUM_UNIT_TYPES] = [
     s(0, 1000, 1000, 0.0, 0, 0, 0, [0, 0, 0, 0]),
     s(50, 50, 0, 0.1, 2, 1, 3, [0, 10, 40, 40]),

@@ -1,5 +1,6 @@
 //! The plugin contract through `DirectPool`: spec, observation bounds, masks, rewards and
-//! events, determinism across batch sizes, and refusal of bad input.
+//! events, the actions bots report and stand-ins, and refusal of bad input; the conformance
+//! suite (determinism, bounds, bots, bad input) runs on the bridge in-process.
 
 use bot_host_sdk::{DirectPool, event_kind};
 use elf::ElfBridge;
@@ -62,9 +63,74 @@ fn default_spec_is_a_learner_against_simple() {
     let d = <ElfBridge as bot_host_sdk::Bridge>::describe();
     assert_eq!(d.bots, vec!["simple", "hitandrun", "random"]);
     assert_eq!(d.best, "hitandrun");
-    for k in elf::options::OPTION_NAMES {
-        assert!(d.options.contains_key(k), "option {k} undocumented");
+    let names: Vec<&str> = d.options.iter().map(|o| o.name.as_str()).collect();
+    assert_eq!(names.len(), 15);
+    for (name, default) in [
+        ("frame_skip", serde_json::json!(50)),
+        ("map", serde_json::json!("generated")),
+        ("latest_start_decay", serde_json::json!(0.7)),
+        ("backup", serde_json::json!("simple")),
+    ] {
+        let o = d.options.iter().find(|o| o.name == name).unwrap();
+        assert_eq!(o.default, default, "{name}");
     }
+}
+
+#[test]
+fn conformance() {
+    bot_host_conformance::check(
+        &bot_host_sdk::Direct::<ElfBridge>::new(),
+        &bot_host_conformance::Settings::default(),
+    )
+    .assert_passed();
+}
+
+/// Plays one game to its end with `actions` per step; returns, per step, what player 0 took
+/// and the env's events, and the final reward of host slot 0.
+fn play(config: &str, actions: &[i32], seed: u64) -> (Vec<i32>, Vec<String>, f32) {
+    let mut p = pool(config, 1);
+    p.reset(&[0], &[seed]).unwrap();
+    let (mut taken, mut events) = (Vec::new(), Vec::new());
+    for _ in 0..1000 {
+        p.step(&[0], actions).unwrap();
+        taken.push(p.taken(0, 0)[0]);
+        events.extend(p.env_events(0).iter().map(|e| format!("{e:?}")));
+        if p.is_done(0) {
+            return (taken, events, p.reward[0]);
+        }
+    }
+    panic!("{config}: the game did not end");
+}
+
+/// A host seat that delegates every step to its stand-in plays exactly the game the stand-in
+/// bot plays in that seat, and `taken` reports the same decisions both ways.
+#[test]
+fn a_delegating_host_seat_plays_as_its_stand_in_bot() {
+    for bot in ["simple", "random"] {
+        let own = format!(r#"{{"players":["{bot}","host"]}}"#);
+        let stood = format!(r#"{{"players":["host","host"],"stand_ins":["{bot}",null]}}"#);
+        let (t_own, ev_own, _) = play(&own, &[0], 4);
+        let (t_stood, ev_stood, _) = play(&stood, &[-1, 0], 4);
+        assert_eq!(t_own, t_stood, "{bot}");
+        assert_eq!(ev_own, ev_stood, "{bot}");
+        assert!(t_own.iter().all(|a| (0..9).contains(a)), "{bot}: {t_own:?}");
+        assert!(
+            t_own.iter().any(|&a| a != 0),
+            "{bot} never reported a non-idle action"
+        );
+    }
+}
+
+/// A host seat that sends its action reports it; one without a stand-in may not delegate.
+#[test]
+fn host_actions_are_reported_and_delegation_needs_a_stand_in() {
+    let mut p = pool(r#"{"players":["host","simple"]}"#, 1);
+    p.reset(&[0], &[1]).unwrap();
+    p.step(&[0], &[1]).unwrap();
+    assert_eq!(p.taken(0, 0), [1]);
+    assert!((0..9).contains(&p.taken(0, 1)[0]));
+    let e = p.step(&[0], &[-1]).unwrap_err().0;
+    assert!(e.contains("no stand-in"), "{e}");
 }
 
 #[test]
@@ -117,7 +183,8 @@ fn observations_stay_in_bounds_and_games_end() {
     );
 }
 
-/// Same seeds, same trajectory, whether the envs are stepped one at a time or together.
+/// Same seeds, same trajectory, whether the envs are stepped one at a time or together, with a
+/// `random` bot drawing from its stream (the conformance suite compares all-host line-ups only).
 #[test]
 fn same_seed_same_trajectory_at_any_batch_size() {
     let cfg = r#"{"players":["host","random"],"options":{"frame_skip":20,"features":"history"}}"#;
@@ -257,8 +324,8 @@ fn auto_reset_starts_the_next_episode() {
 fn bad_options_players_and_maps_are_refused_with_names() {
     assert!(err(r#"{"options":{"colour":1}}"#).contains("unknown option `colour`"));
     assert!(err(r#"{"options":{"frame_skip":0}}"#).contains("frame_skip"));
-    assert!(err(r#"{"options":{"features":"all"}}"#).contains("basic, history, prev_seen"));
-    assert!(err(r#"{"options":{"mask":"some"}}"#).contains("effective, all"));
+    assert!(err(r#"{"options":{"features":"all"}}"#).contains("basic | history | prev_seen"));
+    assert!(err(r#"{"options":{"mask":"some"}}"#).contains("effective | all"));
     assert!(err(r#"{"options":{"cost":"lava"}}"#).contains("units_lost"));
     assert!(err(r#"{"options":{"stall_limit":-1}}"#).contains("stall_limit"));
     assert!(err(r#"{"options":{"fow":"yes"}}"#).contains("fow"));
@@ -411,7 +478,7 @@ fn bad_curriculum_options_are_refused_with_names() {
     assert!(err(r#"{"options":{"latest_start_decay":1.5}}"#).contains("latest_start_decay"));
     let e = err(r#"{"options":{"backup":"rusher"}}"#);
     assert!(
-        e.contains("rusher") && e.contains("simple, hitandrun, random"),
+        e.contains("rusher") && e.contains("simple | hitandrun | random"),
         "{e}"
     );
 }

@@ -1,4 +1,4 @@
-//! Rules as data: a small position, a few orders, the expected state (games.md §3.2-3.4).
+//! Rules as data: a small position, a few orders, the expected state (docs/games.md §3.2-3.4).
 
 use elf::actions::{self, RuleActor};
 use elf::bots;

@@ -1,4 +1,4 @@
-//! Win rates of the built-in players over fixed seeds (games.md §3.5): 100 games per pairing,
+//! Win rates of the built-in players over fixed seeds (docs/games.md §3.5): 100 games per pairing,
 //! seeds 0..100, the two sides swapped every other game (a few seconds: the workspace builds
 //! this crate optimised in the test profile too). Each test prints its tally; the README
 //! reports the figures.

@@ -1,5 +1,5 @@
 //! The Deep Line Wars bridge: a native Rust engine of the CAIR game (2017 paper era and the
-//! later HEAD rules, games.md section 2), its hand-coded expert, and the thin `Bridge` adapter
+//! later HEAD rules, docs/games.md section 2), its hand-coded expert, and the thin `Bridge` adapter
 //! that serves it to bot-host.
 //!
 //! The crate owns the rules ([`engine`]), the built-in bots ([`bots`]) and the mapping of the

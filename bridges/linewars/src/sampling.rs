@@ -3,32 +3,11 @@
 
 use bot_host_sdk::Rng;
 
-/// Fill `out` (one value per action component) with uniformly drawn legal values.
-///
-/// `mask` is one row of the pool's mask (one byte per logit, components laid out one after the
-/// other, `nvec[i % nvec.len()]` logits for component `i`), `nvec` the spec's `action.nvec`, and
-/// `out` one row of the action buffer. A component with no legal value gets 0. The draws are
-/// the same as the host's `random` agent's for the same `rng` state (one `below(legal)` draw per
-/// component, then the k-th legal value).
+/// Fill `out` (one value per action component) with uniformly drawn legal values: the SDK's
+/// [`sample_legal`](bot_host_sdk::rng::sample_legal), the host's `random` agent's draws, with
+/// this crate's argument order (`mask` first).
 pub fn random_legal_actions(mask: &[u8], nvec: &[u32], rng: &mut Rng, out: &mut [i32]) {
-    let mut offset = 0;
-    for (i, slot) in out.iter_mut().enumerate() {
-        let n = nvec[i % nvec.len()] as usize;
-        let logits = &mask[offset..offset + n];
-        offset += n;
-        let legal = logits.iter().filter(|&&m| m != 0).count();
-        *slot = if legal == 0 {
-            0
-        } else {
-            let k = rng.below(legal);
-            logits
-                .iter()
-                .enumerate()
-                .filter(|(_, m)| **m != 0)
-                .nth(k)
-                .map_or(0, |(v, _)| v as i32)
-        };
-    }
+    bot_host_sdk::rng::sample_legal(nvec, mask, rng, out);
 }
 
 /// Fill `out` with values drawn uniformly over all of each component's `nvec` values, ignoring

@@ -40,7 +40,7 @@ fn describe_lists_bots_maps_and_options() {
         "frame_skip",
         "reward",
     ] {
-        assert!(d.options.contains_key(o), "{o}");
+        assert!(d.options.iter().any(|d| d.name == o), "{o}");
     }
     for o in [
         "cost",
@@ -48,7 +48,7 @@ fn describe_lists_bots_maps_and_options() {
         "compat_armor_bug",
         "compat_reload_bug",
     ] {
-        assert!(d.options.contains_key(o), "{o}");
+        assert!(d.options.iter().any(|d| d.name == o), "{o}");
     }
 }
 
@@ -57,9 +57,12 @@ fn bad_options_and_players_are_refused_with_clear_messages() {
     let cases = [
         (
             r#"{"options": {"rules": "2018"}}"#,
-            "option `rules` = \"2018\" is not one of: 2017, head",
+            "option `rules` = \"2018\": expected choice 2017 | head",
         ),
-        (r#"{"options": {"actions": "x"}}"#, "dlw13, seed12, head12"),
+        (
+            r#"{"options": {"actions": "x"}}"#,
+            "dlw13 | seed12 | head12",
+        ),
         (
             r#"{"options": {"map": "nowhere"}}"#,
             "unknown map `nowhere`",
@@ -70,18 +73,21 @@ fn bad_options_and_players_are_refused_with_clear_messages() {
         ),
         (
             r#"{"options": {"height": 1}}"#,
-            "height 1 is outside 2..=128",
+            "option `height` = 1: expected integer 2..=128",
         ),
-        (r#"{"options": {"width": "wide"}}"#, "option `width`"),
+        (
+            r#"{"options": {"width": "wide"}}"#,
+            "option `width` = \"wide\": expected integer 4..=128",
+        ),
         (
             r#"{"options": {"frame_skip": 0}}"#,
-            "option `frame_skip` = 0 is outside 1..=10000",
+            "option `frame_skip` = 0: expected integer 1..=10000",
         ),
-        (r#"{"options": {"reward": "dense"}}"#, "terminal, shaped"),
-        (r#"{"options": {"cost": "gold"}}"#, "health_lost, none"),
+        (r#"{"options": {"reward": "dense"}}"#, "terminal | shaped"),
+        (r#"{"options": {"cost": "gold"}}"#, "health_lost | none"),
         (
             r#"{"options": {"compat_armor_bug": 1}}"#,
-            "option `compat_armor_bug`",
+            "option `compat_armor_bug` = 1: expected bool true | false",
         ),
         (r#"{"options": {"colour": 1}}"#, "unknown option `colour`"),
         (r#"{"players": ["host"]}"#, "exactly 2 player slots"),
@@ -358,6 +364,8 @@ fn render_draws_the_map() {
     assert!(p.bridge().render(0, &mut rgb[1..]).is_err());
 }
 
+/// The conformance suite compares trajectories of all-host line-ups; this one holds a line-up
+/// with the expert (whose state is per env) to the same at batch 1 and batch 8.
 #[test]
 fn same_seed_same_trajectory_at_batch_1_and_batch_8() {
     let config =

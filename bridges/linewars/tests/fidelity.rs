@@ -71,7 +71,7 @@ fn expert_vs_the_hosts_masked_random_agent() {
 
 /// The same measurement over 1000 games per seat (`--ignored`, about a minute in release).
 #[test]
-#[ignore]
+#[ignore = "about a minute in release; run with --release --ignored"]
 fn expert_vs_random_over_1000_games() {
     let seeds: Vec<u64> = (1000..2000).collect();
     let (u1, u2) = expert_wins(&seeds, HostPolicy::UnmaskedRandom);

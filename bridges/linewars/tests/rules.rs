@@ -1,4 +1,4 @@
-//! Rules as data: a small map, a few orders, the expected state (games.md 2.1 and 2.2).
+//! Rules as data: a small map, a few orders, the expected state (docs/games.md 2.1 and 2.2).
 
 use linewars::bots::Expert;
 use linewars::engine::{

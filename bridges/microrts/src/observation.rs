@@ -170,6 +170,48 @@ pub fn write_mask(gs: &GameState, player: i32, mask: &mut [u8]) {
     }
 }
 
+/// The GridNet row (`cells * NVEC.len()` values) a host agent would send for the orders `pa`,
+/// the inverse of [`decode`]: each ordered unit's cell holds its action type and the one
+/// component that parameterises it; every other value is 0 (NONE).
+///
+/// Orders with no exact host encoding become the closest host value: a NONE of any duration is
+/// NONE (the host's NONE lasts one cycle, and a unit waiting longer is idle again only later),
+/// and an order with a direction out of 0..4 or an attack outside the 7x7 window (no bot gives
+/// either; the engine would turn them into NONE) is NONE.
+pub fn encode(gs: &GameState, pa: &PlayerAction, row: &mut [i32]) {
+    row.fill(0);
+    let n = NVEC.len();
+    for &(id, a) in &pa.orders {
+        let Some(u) = gs.unit(id) else {
+            continue;
+        };
+        let cell = (u.y * gs.width + u.x) as usize;
+        let Some(c) = row.get_mut(cell * n..(cell + 1) * n) else {
+            continue;
+        };
+        let dir = (0..4).contains(&a.param);
+        match a.kind {
+            actions::MOVE | actions::HARVEST | actions::RETURN if dir => {
+                c[0] = a.kind as i32;
+                c[a.kind as usize] = a.param;
+            }
+            actions::PRODUCE if dir && (a.unit_type as usize) < NUM_TYPES => {
+                c[0] = actions::PRODUCE as i32;
+                c[4] = a.param;
+                c[5] = a.unit_type as i32;
+            }
+            actions::ATTACK => {
+                let (dx, dy) = (a.x - u.x, a.y - u.y);
+                if dx.abs() <= CENTRE && dy.abs() <= CENTRE {
+                    c[0] = actions::ATTACK as i32;
+                    c[6] = (CENTRE + dy) * ATTACK_SIDE + CENTRE + dx;
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
 /// Turn one host slot's GridNet action row into orders for `player`'s idle units, in unit
 /// order; idle units whose cell says NONE (or an order that does not fit) get a one-cycle NONE.
 pub fn decode(gs: &GameState, player: i32, row: &[i32], pa: &mut PlayerAction) {

@@ -1,4 +1,4 @@
-//! Unit types and the unit type table (games.md "microRTS", specs/microrts.md §2).
+//! Unit types and the unit type table (docs/microrts.md §2.1).
 //!
 //! Version 2 (`VERSION_ORIGINAL_FINETUNED`) is the competition and gym default; version 1
 //! (`VERSION_ORIGINAL`) differs in Base/Barracks produce time and the Heavy's hp, cost and speed.

@@ -34,6 +34,15 @@ fn start() -> Option<std::sync::MutexGuard<'static, ()>> {
     Some(SERIAL.lock().unwrap_or_else(|e| e.into_inner()))
 }
 
+/// Say on stderr that the running test was skipped, and why.
+fn skipped() {
+    let test = std::thread::current()
+        .name()
+        .unwrap_or("peer test")
+        .to_owned();
+    eprintln!("skipped: {test}: BOT_HOST_SKIP_PEER=1 (no Java or network for the real engine)");
+}
+
 fn run_ok(cmd: &mut Command, what: &str) {
     let out = cmd
         .output()
@@ -275,7 +284,7 @@ fn finish(child: Child) -> (String, String) {
 #[test]
 fn full_games_against_engine_bots() {
     let Some(_serial) = start() else {
-        return;
+        return skipped();
     };
     let opponents = [
         ("ai.RandomBiasedAI", 2),
@@ -340,7 +349,7 @@ fn traces_equal(a: &Path, b: &Path) -> Result<usize, String> {
 #[test]
 fn native_and_engine_traces_are_identical() {
     let Some(_serial) = start() else {
-        return;
+        return skipped();
     };
     let p = peer();
     let dir = std::env::temp_dir().join(format!("microrts-diff-{}", std::process::id()));
@@ -404,7 +413,7 @@ fn native_and_engine_traces_are_identical() {
 #[test]
 fn malformed_engine_input_is_survived() {
     let Some(_serial) = start() else {
-        return;
+        return skipped();
     };
     let (child, port) = serve("best", 1, &[]);
     let talk = |lines: &[&str], close_mid_line: Option<&str>| {
@@ -497,7 +506,7 @@ fn malformed_engine_input_is_survived() {
 #[test]
 fn full_games_in_xml() {
     let Some(_serial) = start() else {
-        return;
+        return skipped();
     };
     for opp in ["ai.RandomBiasedAI", "ai.abstraction.WorkerRush"] {
         let (child, port) = serve("best", 1, &[]);
@@ -536,7 +545,7 @@ fn full_games_in_xml() {
 #[test]
 fn native_and_engine_traces_are_identical_in_xml() {
     let Some(_serial) = start() else {
-        return;
+        return skipped();
     };
     let p = peer();
     let dir = std::env::temp_dir().join(format!("microrts-diff-xml-{}", std::process::id()));
@@ -607,7 +616,7 @@ fn xml_trace_game(p: &Peer, dir: &Path, i: usize, map: &str, a: &str, b: &str) {
 #[test]
 fn relay_ai_starts_bot_host_and_plays() {
     let Some(_serial) = start() else {
-        return;
+        return skipped();
     };
     let p = peer();
     let mut cp = vec![p.classes.clone(), p.engine.join("microrts.jar")];
@@ -642,7 +651,7 @@ fn relay_ai_starts_bot_host_and_plays() {
 /// against RandomBiasedAI and WorkerRush on basesWorkers8x8A, 0 crashes/timeouts/illegal.
 /// `MICRORTS_GAMES` sets the number of games, `MICRORTS_LANGUAGE=xml` plays them in XML.
 #[test]
-#[ignore]
+#[ignore = "slow: many real-time games in the Java engine; run with --ignored"]
 fn many_games_win_rates() {
     let _serial = start();
     let n: usize = std::env::var("MICRORTS_GAMES")
@@ -693,7 +702,7 @@ fn many_games_win_rates() {
 /// ("Measured") gives the training command (`skip_busy`, the Gym-μRTS reward, 300k steps) whose
 /// agent won 50/50 and 97/100 here.
 #[test]
-#[ignore]
+#[ignore = "slow, and needs a trained agent in MICRORTS_AGENT; run with --ignored"]
 fn trained_ppo_beats_random_biased() {
     let _serial = start();
     let agent = std::env::var("MICRORTS_AGENT").unwrap_or_else(|_| {

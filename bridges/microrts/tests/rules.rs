@@ -1,5 +1,6 @@
-//! Rules as data: small maps, a sequence of orders, the expected state (games.md microRTS,
-//! specs/microrts.md §2), plus bad maps and options, determinism and native win rates.
+//! Rules as data: small maps, a sequence of orders, the expected state (the rules in
+//! docs/microrts.md §2), plus bad maps and options, bot-stream determinism, what bots report
+//! in `taken` and stand-ins, native win rates, and the conformance suite run in-process.
 
 use bot_host_sdk::{DirectPool, Event, event_kind};
 use microrts::MicroRts;
@@ -247,8 +248,14 @@ fn bad_map_files_name_the_file_and_the_element() {
 fn bad_options_and_line_ups_are_refused_with_the_valid_values() {
     let bad = [
         (r#"{"options":{"bogus":1}}"#, "unknown option `bogus`"),
-        (r#"{"options":{"utt":3}}"#, "valid values are 1 and 2"),
-        (r#"{"options":{"map":"nowhere"}}"#, "built-in: bases8x8"),
+        (
+            r#"{"options":{"utt":3}}"#,
+            "option `utt` = 3: expected integer 1..=2",
+        ),
+        (
+            r#"{"options":{"map":"nowhere"}}"#,
+            "option `map`: map `nowhere`: no such built-in map or file (built-in: bases8x8",
+        ),
         (r#"{"players":["host","nobody"]}"#, "unknown bot `nobody`"),
         (r#"{"players":["host"]}"#, "2 player slots"),
         (
@@ -290,6 +297,7 @@ fn play(cfg: &str, envs: usize, seeds: &[u64]) -> Vec<Vec<Vec<Event>>> {
     log
 }
 
+/// The conformance suite checks all-host line-ups; this covers the bots' random streams.
 #[test]
 fn same_seed_same_games_at_any_batch_size() {
     let cfg = r#"{"players":["randombiased","workerrush"],"options":{"max_cycles":600}}"#;
@@ -493,4 +501,68 @@ fn skip_busy_makes_a_step_last_until_the_next_decision() {
 #[test]
 fn skip_busy_without_host_slots_keeps_a_cycle_per_step() {
     play_to_max_cycles(r#","skip_busy":true"#);
+}
+
+#[test]
+fn conformance() {
+    bot_host_conformance::check(
+        &bot_host_sdk::Direct::<MicroRts>::new(),
+        &bot_host_conformance::Settings::default(),
+    )
+    .assert_passed();
+}
+
+/// Steps env 0 of `cfg` until its game ends (at most 600 steps), with host rows from
+/// `rows(step, pool)`; returns per step the events and what player 0 took.
+fn record(
+    cfg: &str,
+    seed: u64,
+    mut rows: impl FnMut(usize, &DirectPool<MicroRts>) -> Vec<i32>,
+) -> (Vec<Vec<Event>>, Vec<Vec<i32>>) {
+    let mut pool = DirectPool::<MicroRts>::new(cfg, 1).unwrap();
+    pool.reset(&[0], &[seed]).unwrap();
+    let (mut events, mut taken) = (Vec::new(), Vec::new());
+    for step in 0..600 {
+        let acts = rows(step, &pool);
+        pool.step(&[0], &acts).unwrap();
+        events.push(pool.env_events(0).to_vec());
+        taken.push(pool.taken(0, 0).to_vec());
+        if pool.is_done(0) {
+            break;
+        }
+    }
+    (events, taken)
+}
+
+/// A bot's `taken` row is the GridNet row a host agent would send: fed back as a host slot's
+/// actions it replays the bot's game; and a host slot delegating to the same bot as its
+/// stand-in plays that game too, reporting the same rows.
+#[test]
+fn bot_rows_replay_as_host_rows_and_stand_ins_play_as_the_bot() {
+    for bot in ["workerrush", "lightrush", "randombiased", "defender"] {
+        let own = format!(r#"{{"players":["{bot}","host"],"options":{{"max_cycles":600}}}}"#);
+        let (ev_bot, rows) = record(&own, 3, |_, p| vec![0; p.action_buffer_len()]);
+        assert!(
+            rows.iter().flatten().any(|&a| a != 0),
+            "{bot} reported no order"
+        );
+        let hosts = r#"{"players":["host","host"],"options":{"max_cycles":600}}"#;
+        let (ev_host, again) = record(hosts, 3, |step, p| {
+            let mut a = rows[step].clone();
+            a.resize(p.action_buffer_len(), 0);
+            a
+        });
+        assert_eq!(ev_host, ev_bot, "{bot}: its rows replayed as host rows");
+        assert_eq!(again, rows);
+        let stood = format!(
+            r#"{{"players":["host","host"],"stand_ins":["{bot}",null],"options":{{"max_cycles":600}}}}"#
+        );
+        let (ev_stood, rows_stood) = record(&stood, 3, |_, p| {
+            let mut a = vec![0; p.action_buffer_len()];
+            a[0] = bot_host_sdk::ACTION_DELEGATE;
+            a
+        });
+        assert_eq!(ev_stood, ev_bot, "{bot} as a stand-in");
+        assert_eq!(rows_stood, rows, "{bot} as a stand-in");
+    }
 }

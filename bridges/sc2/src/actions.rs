@@ -1,5 +1,5 @@
 //! The compact action space for mini-games: `MultiDiscrete([6, R, R, R, R])` =
-//! (function, x, y, x2, y2), after PySC2's `FUNCTIONS` (specs/sc2.md §2): `no_op`,
+//! (function, x, y, x2, y2), after PySC2's `FUNCTIONS` (docs/sc2.md §2.5): `no_op`,
 //! `select_army`, `Move_screen`, `Attack_screen`, `select_point` (at x, y) and `select_rect`
 //! ((x, y)-(x2, y2)). The coordinates not used by a function are ignored.
 //!

@@ -1,6 +1,6 @@
 //! Built-in bots that play the agent's slot from the bridge's own planes and mask.
 //!
-//! `scripted` picks the baseline for the map (specs/sc2.md §2 "A typical MoveToBeacon
+//! `scripted` picks the baseline for the map (docs/sc2.md §2.5 "A typical MoveToBeacon
 //! script"): MoveToBeacon selects the army and moves to the centroid of the neutral (beacon)
 //! pixels; CollectMineralShards selects the two Marines in turn and sends each to the nearest
 //! shard that is closer to it than to the other Marine; any other map selects the army and

@@ -5,10 +5,14 @@
 //! side: the built-in AI (`race`/`enemy_race`/`difficulty`/`ai_build`) or the ladder opponent.
 //! It is named `external`; the host's default opponent `random` is read as the same (the
 //! computer's race is `enemy_race`, default random). Missing line-up = [host, external].
+//!
+//! A host slot 0 with a stand-in bot (`stand_ins`) is played by it on every step whose action
+//! row starts with `ACTION_DELEGATE`. The bots choose the host's own `[function, x, y, x2, y2]`
+//! row, so `taken` reports exactly what they chose; the game's side stays unknown.
 
 use bot_host_sdk::{
-    ActionLayout, ActionSpec, BridgeError, Config, Describe, Driver, Dtype, EnvOut, EnvSpec, Event,
-    Planes, PlanesSpec, PlayerSlot, VectorSpec, event_kind,
+    ACTION_DELEGATE, ActionLayout, ActionSpec, BridgeError, Config, Describe, Driver, Dtype,
+    EnvOut, EnvSpec, Event, Planes, PlanesSpec, PlayerSlot, VectorSpec, event_kind,
 };
 
 use crate::actions::{self, FUNCTIONS};
@@ -43,7 +47,10 @@ pub struct Sc2 {
     settings: Settings,
     rt: tokio::runtime::Runtime,
     envs: Vec<Env>,
+    /// The bot of slot 0: its own driver, or the host slot's stand-in.
     agent_bot: Option<Kind>,
+    /// Slot 0 is the host's, and `agent_bot` its stand-in.
+    stand_in: bool,
 }
 
 fn lineup(players: Option<&[Driver]>) -> Result<(Vec<PlayerSlot>, Option<Kind>), BridgeError> {
@@ -107,7 +114,7 @@ impl bot_host_sdk::Bridge for Sc2 {
                 .iter()
                 .map(|m| m.name().to_owned())
                 .collect(),
-            options: Settings::describe(),
+            options: bot_host_sdk::options::describe(crate::settings::OPTIONS),
         }
     }
 
@@ -119,7 +126,18 @@ impl bot_host_sdk::Bridge for Sc2 {
                  ladder mode take exactly 1 env"
             );
         }
-        let (players, agent_bot) = lineup(config.players.as_deref())?;
+        let (players, own_bot) = lineup(config.players.as_deref())?;
+        // Only a configured stand-in is built, so other line-ups draw the same streams.
+        let stand_in = match config.stand_in(0) {
+            None => None,
+            Some(name) => Some(Kind::from_name(name).ok_or_else(|| {
+                BridgeError(format!(
+                    "stand_ins[0]: `{name}` cannot play our slot (known: {})",
+                    BOTS.join(", ")
+                ))
+            })?),
+        };
+        let agent_bot = own_bot.or(stand_in);
         let r = settings.resolution;
         let spec = EnvSpec {
             name: "sc2".into(),
@@ -186,6 +204,7 @@ impl bot_host_sdk::Bridge for Sc2 {
             rt,
             envs,
             agent_bot,
+            stand_in: stand_in.is_some(),
         })
     }
 
@@ -232,12 +251,20 @@ impl bot_host_sdk::Bridge for Sc2 {
         let s = &self.settings;
         let r = s.resolution;
         let e = &mut self.envs[env];
+        // The SDK refuses to step a finished episode, but not one whose last step failed
+        // (its session is gone): that one is refused here.
         if e.done {
-            bot_host_sdk::bridge_bail!("env {env}: episode is over; reset it first");
+            bot_host_sdk::bridge_bail!(
+                "env {env}: no game in progress (its last step failed); reset it first"
+            );
         }
+        let delegated = self.stand_in && actions[0] == ACTION_DELEGATE;
         match &mut e.bot {
-            Some(bot) => bot.act(s.mini_game, &e.planes, r, &e.fmask, &mut e.decision),
-            None => e.decision.copy_from_slice(&actions[..5]),
+            Some(bot) if delegated || !self.stand_in => {
+                bot.act(s.mini_game, &e.planes, r, &e.fmask, &mut e.decision);
+                out.taken(0).copy_from_slice(&e.decision);
+            }
+            _ => e.decision.copy_from_slice(&actions[..5]),
         }
         let o = game::observation_of(&e.last);
         let session = e.session.as_mut().expect("a live episode has a session");

@@ -1,5 +1,5 @@
 //! The SC2 API client: one websocket to `ws://HOST:PORT/sc2api`, one binary `Request` per
-//! message, answered by one `Response` in order (specs/sc2.md §1 "Transport").
+//! message, answered by one `Response` in order (docs/sc2.md §1.1).
 //!
 //! Every request carries an id (field 97) that the answer must echo, and waits at most the
 //! configured timeout; the game's `status` (field 99) is tracked from every answer. A dropped
@@ -19,7 +19,7 @@ use tokio_tungstenite::{MaybeTlsStream, WebSocketStream};
 
 use crate::proto::{Request, Response, Status, request, response};
 
-/// Observations and `game_info` on big maps exceed tungstenite's defaults (specs/sc2.md §3).
+/// Observations and `game_info` on big maps exceed tungstenite's defaults (docs/sc2.md §3).
 const MAX_MESSAGE: usize = 512 << 20;
 
 /// A connected SC2 API client.
@@ -98,7 +98,7 @@ impl Client {
     }
 
     /// Connect, retrying with a doubling backoff (0.25 s up to 2 s) until `total` has passed:
-    /// a freshly launched game takes seconds before it listens (specs/sc2.md §5).
+    /// a freshly launched game takes seconds before it listens (docs/sc2.md §5.6).
     pub async fn connect_retry(
         addr: &str,
         timeout: Duration,

@@ -1,5 +1,5 @@
 //! One SC2 game session: launch-or-attach, create/join, the observe-act-step loop and the end
-//! (specs/sc2.md §1 "Single player against the built-in AI" and "Two bots / ladder").
+//! (docs/sc2.md §1.5 and §1.6).
 //!
 //! Ladder mode connects to the proxy, never launches the game and never sends `create_game`;
 //! before joining it sends only `ping` and `join_game`, and it never sends `leave_game` or `quit`
@@ -59,7 +59,7 @@ fn unexpected(client: &Client, what: &str) -> BridgeError {
     ))
 }
 
-/// Launch or attach, then `ping` (specs/sc2.md §1 steps 1-2).
+/// Launch or attach, then `ping` (docs/sc2.md §1.5 steps 1-2).
 pub async fn open(s: &Settings) -> Result<Session, BridgeError> {
     let timeout = Duration::from_millis(s.timeout_ms);
     let (client, process) = match &s.source {
@@ -111,7 +111,7 @@ pub async fn open(s: &Settings) -> Result<Session, BridgeError> {
         }
         _ => return Err(unexpected(c, "ping")),
     }
-    // A configured data version that the game does not report is a loud failure (specs/sc2.md §2).
+    // A configured data version that the game does not report is a loud failure (docs/sc2.md §2.3).
     if let Some(want) = &s.data_version
         && !session.version.data_version.eq_ignore_ascii_case(want)
     {
@@ -149,7 +149,7 @@ fn interface(s: &Settings) -> InterfaceOptions {
 
 impl Session {
     /// Start a game: create (not in ladder mode) and join it, then read `game_info` and `data`
-    /// and take the first observation (specs/sc2.md §1 steps 3-5).
+    /// and take the first observation (docs/sc2.md §1.5 steps 3-5).
     pub async fn start_game(
         &mut self,
         s: &Settings,
@@ -217,7 +217,7 @@ impl Session {
             ..Default::default()
         };
         if let Source::Ladder { start_port, .. } = s.source {
-            // Ports from StartPort as the ladder helpers derive them (specs/sc2.md §1).
+            // Ports from StartPort as the ladder helpers derive them (docs/sc2.md §1.6).
             let p = start_port as i32;
             join.shared_port = Some(p + 1);
             join.server_ports = Some(PortSet {

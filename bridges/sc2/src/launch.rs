@@ -1,4 +1,4 @@
-//! Finding and starting a local StarCraft II (specs/sc2.md §2 "Binary", "Flags", "Versions").
+//! Finding and starting a local StarCraft II (docs/sc2.md §2.1 to §2.3).
 //!
 //! The install is `$SC2PATH`, else `~/StarCraftII`; the executable is
 //! `Versions/Base<build>/SC2_x64`, the newest build unless option `base_build` names one. The

@@ -1,4 +1,4 @@
-//! The seven PySC2 mini-games (specs/sc2.md §2 "Mini-games"): their map paths under
+//! The seven PySC2 mini-games (docs/sc2.md §2.4): their map paths under
 //! `<SC2>/Maps/mini_games/` and which scripted baseline plays each.
 
 /// A PySC2 mini-game. The reward is the change in `score.score`, the curriculum score the

@@ -1,5 +1,5 @@
 //! The observation adapter: SC2 observations -> PySC2-style planes `[C, R, R]` (u8) and a
-//! small vector (specs/sc2.md §2 "PySC2 feature-layer interface versus raw").
+//! small vector (docs/sc2.md §2.5).
 //!
 //! In the feature-layer interface the planes are decoded from `ObservationFeatureLayer`
 //! (`renders` for the screen, `minimap_renders` for the minimap); in the raw interface they are

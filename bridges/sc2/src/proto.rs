@@ -1,5 +1,5 @@
 //! The SC2 API messages (package `SC2APIProtocol`), generated at build time by prost from the
-//! vendored s2client-proto schema in `proto/` (specs/sc2.md §1 "Envelope").
+//! vendored s2client-proto schema in `proto/` (docs/sc2.md §1.2).
 
 #![allow(
     clippy::all,

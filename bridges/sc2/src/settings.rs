@@ -1,39 +1,161 @@
-//! The bridge's options, read once in `create` (README "Options").
+//! The bridge's options, read once in `create` (README "Options"): one table ([`OPTIONS`])
+//! gives both what `describe` lists and the parser.
 
+use bot_host_sdk::options::{Kind, OptionDef, Options};
 use bot_host_sdk::{BridgeError, Config};
 
 use crate::maps;
 use crate::proto::{AiBuild, Difficulty, Race};
 
-/// Every option name `create` accepts (`trace` comes from the host's `--trace` and is ignored).
-pub const KNOWN: &[&str] = &[
-    "map",
-    "connect",
-    "ladder_server",
-    "game_port",
-    "start_port",
-    "opponent_id",
-    "realtime",
-    "race",
-    "enemy_race",
-    "difficulty",
-    "ai_build",
-    "computer",
-    "step_mul",
-    "timeout_ms",
-    "launch_timeout_s",
-    "interface",
-    "resolution",
-    "camera_width",
-    "disable_fog",
-    "save_replay",
-    "base_build",
-    "data_version",
-    "max_steps",
-    "trace",
+const U16: i64 = u16::MAX as i64;
+
+/// Every option of the bridge: name, type with default and allowed values, meaning.
+/// Combinations (ladder flags, `connect` versus `ladder_server`) and defaults that depend on
+/// another option (`map`, `computer`) are checked in [`Settings::from_config`].
+pub const OPTIONS: &[OptionDef] = &[
+    OptionDef::new(
+        "map",
+        Kind::text("MoveToBeacon"),
+        "a mini-game name or a map path (absolute or relative to <SC2>/Maps); in ladder mode \
+         the default is none (the ladder picked the map)",
+    ),
+    OptionDef::new(
+        "connect",
+        Kind::OptText,
+        "HOST:PORT: attach to a running SC2 instead of launching one",
+    ),
+    OptionDef::new(
+        "ladder_server",
+        Kind::OptText,
+        "host (--LadderServer): AI Arena ladder mode; never launches SC2, never sends \
+         create_game",
+    ),
+    OptionDef::new(
+        "game_port",
+        Kind::OptInt { min: 0, max: U16 },
+        "port (--GamePort): the ladder proxy's websocket port",
+    ),
+    OptionDef::new(
+        "start_port",
+        Kind::OptInt {
+            min: 0,
+            max: U16 - 5,
+        },
+        "port (--StartPort): join_game ports are StartPort+1..+5",
+    ),
+    OptionDef::new("opponent_id", Kind::text(""), "(--OpponentId): logged only"),
+    OptionDef::new(
+        "realtime",
+        Kind::bool(false),
+        "(--RealTime): the game runs at 22.4 loops/s; step paces with observation{game_loop}",
+    ),
+    OptionDef::new("race", Kind::choice("terran", RACES), "our race"),
+    OptionDef::new(
+        "enemy_race",
+        Kind::choice("random", RACES),
+        "the computer's race",
+    ),
+    OptionDef::new(
+        "difficulty",
+        Kind::choice(
+            "easy",
+            &[
+                "very_easy",
+                "easy",
+                "medium",
+                "medium_hard",
+                "hard",
+                "harder",
+                "very_hard",
+                "cheat_vision",
+                "cheat_money",
+                "cheat_insane",
+            ],
+        ),
+        "the computer's difficulty",
+    ),
+    OptionDef::new(
+        "ai_build",
+        Kind::choice(
+            "random",
+            &["random", "rush", "timing", "power", "macro", "air"],
+        ),
+        "the computer's build",
+    ),
+    OptionDef::new(
+        "computer",
+        Kind::bool(true),
+        "add a built-in AI player (default true, except false on the seven mini-games)",
+    ),
+    OptionDef::new(
+        "step_mul",
+        Kind::int(8, 1, u32::MAX as i64),
+        "game loops per env step",
+    ),
+    OptionDef::new(
+        "timeout_ms",
+        Kind::int(60_000, 1, i64::MAX),
+        "the limit on every request",
+    ),
+    OptionDef::new(
+        "launch_timeout_s",
+        Kind::int(120, 0, i64::MAX),
+        "how long to retry connecting to a launched SC2",
+    ),
+    OptionDef::new(
+        "interface",
+        Kind::choice("features", &["features", "raw"]),
+        "PySC2 feature layers, or raw units",
+    ),
+    OptionDef::new(
+        "resolution",
+        Kind::int(64, 8, 256),
+        "screen and minimap size (planes are HxW = this)",
+    ),
+    OptionDef::new(
+        "camera_width",
+        Kind::float(24.0, f64::NEG_INFINITY, f64::INFINITY),
+        "feature-layer camera width in world units",
+    ),
+    OptionDef::new("disable_fog", Kind::bool(false), "show the whole map"),
+    OptionDef::new(
+        "save_replay",
+        Kind::OptText,
+        "path: save a replay there at each game end",
+    ),
+    OptionDef::new(
+        "base_build",
+        Kind::OptInt {
+            min: 0,
+            max: u32::MAX as i64,
+        },
+        "which Versions/Base<N> to launch (default the newest)",
+    ),
+    OptionDef::new(
+        "data_version",
+        Kind::OptText,
+        "hex string: passed as -dataVersion",
+    ),
+    OptionDef::new(
+        "max_steps",
+        Kind::OptInt {
+            min: 0,
+            max: i64::MAX,
+        },
+        "truncate an episode after this many env steps",
+    ),
+    OptionDef::new(
+        "trace",
+        Kind::Json {
+            shape: "anything (ignored)",
+        },
+        "accepted from the host's --trace and ignored",
+    ),
 ];
 
-/// How observations are taken and actions given (specs/sc2.md §2 "feature-layer versus raw").
+const RACES: &[&str] = &["terran", "zerg", "protoss", "random"];
+
+/// How observations are taken and actions given (docs/sc2.md §2.5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Interface {
     /// PySC2-style feature layers and spatial/UI actions.
@@ -83,248 +205,199 @@ pub struct Settings {
     pub max_steps: Option<u64>,
 }
 
-fn race(name: &str, key: &str) -> Result<Race, BridgeError> {
-    Ok(match name {
+fn race(name: &str) -> Race {
+    match name {
         "terran" => Race::Terran,
         "zerg" => Race::Zerg,
         "protoss" => Race::Protoss,
-        "random" => Race::Random,
-        _ => bot_host_sdk::bridge_bail!(
-            "option {key}=`{name}`: unknown race (known: terran, zerg, protoss, random)"
-        ),
-    })
+        _ => Race::Random,
+    }
 }
 
-const DIFFICULTIES: &[(&str, Difficulty)] = &[
-    ("very_easy", Difficulty::VeryEasy),
-    ("easy", Difficulty::Easy),
-    ("medium", Difficulty::Medium),
-    ("medium_hard", Difficulty::MediumHard),
-    ("hard", Difficulty::Hard),
-    ("harder", Difficulty::Harder),
-    ("very_hard", Difficulty::VeryHard),
-    ("cheat_vision", Difficulty::CheatVision),
-    ("cheat_money", Difficulty::CheatMoney),
-    ("cheat_insane", Difficulty::CheatInsane),
-];
+fn difficulty(name: &str) -> Difficulty {
+    match name {
+        "very_easy" => Difficulty::VeryEasy,
+        "medium" => Difficulty::Medium,
+        "medium_hard" => Difficulty::MediumHard,
+        "hard" => Difficulty::Hard,
+        "harder" => Difficulty::Harder,
+        "very_hard" => Difficulty::VeryHard,
+        "cheat_vision" => Difficulty::CheatVision,
+        "cheat_money" => Difficulty::CheatMoney,
+        "cheat_insane" => Difficulty::CheatInsane,
+        _ => Difficulty::Easy,
+    }
+}
 
-const BUILDS: &[(&str, AiBuild)] = &[
-    ("random", AiBuild::RandomBuild),
-    ("rush", AiBuild::Rush),
-    ("timing", AiBuild::Timing),
-    ("power", AiBuild::Power),
-    ("macro", AiBuild::Macro),
-    ("air", AiBuild::Air),
-];
-
-fn pick<T: Copy>(table: &[(&str, T)], value: &str, key: &str) -> Result<T, BridgeError> {
-    table
-        .iter()
-        .find(|(n, _)| *n == value)
-        .map(|(_, v)| *v)
-        .ok_or_else(|| {
-            let names: Vec<&str> = table.iter().map(|(n, _)| *n).collect();
-            BridgeError(format!(
-                "option {key}=`{value}`: unknown (known: {})",
-                names.join(", ")
-            ))
-        })
+fn ai_build(name: &str) -> AiBuild {
+    match name {
+        "rush" => AiBuild::Rush,
+        "timing" => AiBuild::Timing,
+        "power" => AiBuild::Power,
+        "macro" => AiBuild::Macro,
+        "air" => AiBuild::Air,
+        _ => AiBuild::RandomBuild,
+    }
 }
 
 impl Settings {
     pub fn from_config(config: &Config) -> Result<Settings, BridgeError> {
-        config.check_known_options(KNOWN)?;
-        let ladder = config.options.contains_key("ladder_server");
+        let o = Options::parse(OPTIONS, config)?;
+        let ladder = o.is_set("ladder_server");
         // In ladder mode the ladder picked the map; a mini-game only when named explicitly.
-        let default_map = if ladder { "" } else { "MoveToBeacon" };
-        let map: String = config.option("map", default_map.to_owned())?;
-        let mini_game = maps::MiniGame::from_name(&map).filter(|_| !map.is_empty());
+        let map = if ladder && !o.is_set("map") {
+            ""
+        } else {
+            o.str("map")
+        };
+        let mini_game = maps::MiniGame::from_name(map).filter(|_| !map.is_empty());
         let map_path = match mini_game {
             Some(m) => m.map_path().to_owned(),
-            None => map.clone(),
+            None => map.to_owned(),
         };
-        let ladder_server: Option<String> = config.option("ladder_server", None)?;
-        let connect: Option<String> = config.option("connect", None)?;
-        let source = match (ladder_server, connect) {
+        // The table bounds the ports to u16 and `start_port` to at most 65530.
+        let port = |k: &str| o.opt_int(k).map(|p| p as u16);
+        let source = match (o.opt_str("ladder_server"), o.opt_str("connect")) {
             (Some(_), Some(_)) => bot_host_sdk::bridge_bail!(
                 "--connect and --LadderServer exclude each other (the ladder names the server)"
             ),
             (Some(server), None) => {
-                let start_port: Option<u16> = config.option("start_port", None)?;
-                let game_port: Option<u16> = config.option("game_port", None)?;
-                let (Some(start_port), Some(game_port)) = (start_port, game_port) else {
+                let (Some(start_port), Some(game_port)) = (port("start_port"), port("game_port"))
+                else {
                     bot_host_sdk::bridge_bail!(
                         "ladder mode needs --LadderServer, --GamePort and --StartPort \
                          (got --LadderServer {server} without GamePort/StartPort)"
                     );
                 };
-                if start_port > u16::MAX - 5 {
-                    bot_host_sdk::bridge_bail!(
-                        "--StartPort {start_port}: needs StartPort+5 <= 65535"
-                    );
-                }
                 Source::Ladder {
-                    server,
+                    server: server.to_owned(),
                     game_port,
                     start_port,
-                    opponent_id: config.option("opponent_id", String::new())?,
+                    opponent_id: o.str("opponent_id").to_owned(),
                 }
             }
             (None, Some(addr)) => {
                 if !addr.contains(':') {
-                    bot_host_sdk::bridge_bail!("--connect `{addr}`: expected HOST:PORT");
+                    bot_host_sdk::bridge_bail!("option `connect` = \"{addr}\": expected HOST:PORT");
                 }
-                Source::Connect(addr)
+                Source::Connect(addr.to_owned())
             }
             (None, None) => {
                 for k in ["game_port", "start_port", "opponent_id"] {
-                    if config.options.contains_key(k) {
+                    if o.is_set(k) {
                         bot_host_sdk::bridge_bail!(
-                            "option {k} is a ladder flag: it needs --LadderServer too"
+                            "option `{k}` = {}: a ladder flag, it needs --LadderServer \
+                             (option `ladder_server`) too",
+                            o.value(k)
                         );
                     }
                 }
                 Source::Launch
             }
         };
-        let step_mul: u32 = config.option("step_mul", 8)?;
-        if step_mul == 0 {
-            bot_host_sdk::bridge_bail!("option step_mul=0: must be at least 1 game loop");
-        }
-        let timeout_ms: u64 = config.option("timeout_ms", 60_000)?;
-        if timeout_ms == 0 {
-            bot_host_sdk::bridge_bail!("option timeout_ms=0: must be positive");
-        }
-        let resolution: usize = config.option("resolution", 64)?;
-        if !(8..=256).contains(&resolution) {
-            bot_host_sdk::bridge_bail!("option resolution={resolution}: must be in 8..=256");
-        }
-        let interface = match config.option("interface", "features".to_owned())?.as_str() {
-            "features" => Interface::Features,
+        let interface = match o.str("interface") {
             "raw" => Interface::Raw,
-            other => bot_host_sdk::bridge_bail!(
-                "option interface=`{other}`: unknown (known: features, raw)"
-            ),
+            _ => Interface::Features,
         };
         Ok(Settings {
             source,
             map_path,
-            computer: config.option("computer", mini_game.is_none())?,
+            computer: if o.is_set("computer") {
+                o.bool("computer")
+            } else {
+                mini_game.is_none()
+            },
             mini_game,
-            realtime: config.option("realtime", false)?,
-            race: race(&config.option("race", "terran".to_owned())?, "race")?,
-            enemy_race: race(
-                &config.option("enemy_race", "random".to_owned())?,
-                "enemy_race",
-            )?,
-            difficulty: pick(
-                DIFFICULTIES,
-                &config.option("difficulty", "easy".to_owned())?,
-                "difficulty",
-            )?,
-            ai_build: pick(
-                BUILDS,
-                &config.option("ai_build", "random".to_owned())?,
-                "ai_build",
-            )?,
-            step_mul,
-            timeout_ms,
-            launch_timeout_s: config.option("launch_timeout_s", 120)?,
+            realtime: o.bool("realtime"),
+            race: race(o.str("race")),
+            enemy_race: race(o.str("enemy_race")),
+            difficulty: difficulty(o.str("difficulty")),
+            ai_build: ai_build(o.str("ai_build")),
+            // The table bounds these to their types (u32, positive u64, u64, 8..=256).
+            step_mul: o.int("step_mul") as u32,
+            timeout_ms: o.int("timeout_ms") as u64,
+            launch_timeout_s: o.int("launch_timeout_s") as u64,
             interface,
-            resolution,
-            camera_width: config.option("camera_width", 24.0)?,
-            disable_fog: config.option("disable_fog", false)?,
-            save_replay: config.option("save_replay", None)?,
-            base_build: config.option("base_build", None)?,
-            data_version: config.option("data_version", None)?,
-            max_steps: config.option("max_steps", None)?,
+            resolution: o.int("resolution") as usize,
+            camera_width: o.float("camera_width") as f32,
+            disable_fog: o.bool("disable_fog"),
+            save_replay: o.opt_str("save_replay").map(str::to_owned),
+            base_build: o.opt_int("base_build").map(|b| b as u32),
+            data_version: o.opt_str("data_version").map(str::to_owned),
+            max_steps: o.opt_int("max_steps").map(|m| m as u64),
         })
     }
+}
 
-    /// describe().options: name -> type and default.
-    pub fn describe() -> serde_json::Map<String, serde_json::Value> {
-        let rows: &[(&str, &str)] = &[
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(options: serde_json::Value) -> Result<Settings, String> {
+        let c = Config::parse(
+            serde_json::json!({ "options": options })
+                .to_string()
+                .as_bytes(),
+        )
+        .unwrap();
+        Settings::from_config(&c).map_err(|e| e.0)
+    }
+
+    /// Protects the documented defaults, including those that depend on another option.
+    #[test]
+    fn defaults_follow_the_mode_and_the_map() {
+        let s = parse(serde_json::json!({})).unwrap();
+        assert_eq!(s.source, Source::Launch);
+        assert_eq!(s.mini_game, Some(maps::MiniGame::MoveToBeacon));
+        assert!(!s.computer, "mini-games have no computer");
+        assert_eq!(
+            (s.step_mul, s.timeout_ms, s.launch_timeout_s),
+            (8, 60_000, 120)
+        );
+        assert_eq!((s.resolution, s.camera_width), (64, 24.0));
+        assert_eq!((s.race, s.enemy_race), (Race::Terran, Race::Random));
+        assert_eq!(
+            (s.difficulty, s.ai_build),
+            (Difficulty::Easy, AiBuild::RandomBuild)
+        );
+        assert_eq!(s.interface, Interface::Features);
+        let s = parse(serde_json::json!({ "map": "Melee/Test.SC2Map" })).unwrap();
+        assert!(s.computer, "other maps get a computer");
+        let s = parse(serde_json::json!({
+            "ladder_server": "127.0.0.1", "game_port": 5001, "start_port": 5000
+        }))
+        .unwrap();
+        assert_eq!(
+            (s.map_path.as_str(), s.mini_game),
+            ("", None),
+            "the ladder picks the map"
+        );
+    }
+
+    /// Protects the error contract: a bad value names the option, the value and what is
+    /// allowed, whether the table or the bridge refuses it.
+    #[test]
+    fn bad_values_name_the_option_the_value_and_what_is_allowed() {
+        for (options, want) in [
             (
-                "map",
-                "string, default MoveToBeacon: a mini-game name or a map path (absolute or relative to <SC2>/Maps)",
+                serde_json::json!({ "interface": "pixels" }),
+                "option `interface` = \"pixels\": expected choice features | raw",
             ),
             (
-                "connect",
-                "HOST:PORT: attach to a running SC2 instead of launching one",
+                serde_json::json!({ "timeout_ms": 0 }),
+                "option `timeout_ms` = 0: expected integer 1..=9223372036854775807",
             ),
             (
-                "ladder_server",
-                "host (--LadderServer): AI Arena ladder mode; never launches SC2, never sends create_game",
+                serde_json::json!({ "connect": "nowhere" }),
+                "option `connect` = \"nowhere\": expected HOST:PORT",
             ),
             (
-                "game_port",
-                "port (--GamePort): the ladder proxy's websocket port",
+                serde_json::json!({ "opponent_id": "x" }),
+                "option `opponent_id` = \"x\": a ladder flag, it needs --LadderServer (option \
+                 `ladder_server`) too",
             ),
-            (
-                "start_port",
-                "port (--StartPort): join_game ports are StartPort+1..+5",
-            ),
-            ("opponent_id", "string (--OpponentId): logged only"),
-            (
-                "realtime",
-                "bool, default false (--RealTime): the game runs at 22.4 loops/s; step paces with observation{game_loop}",
-            ),
-            (
-                "race",
-                "terran|zerg|protoss|random, default terran: our race",
-            ),
-            (
-                "enemy_race",
-                "terran|zerg|protoss|random, default random: the computer's race",
-            ),
-            (
-                "difficulty",
-                "very_easy..very_hard|cheat_vision|cheat_money|cheat_insane, default easy",
-            ),
-            (
-                "ai_build",
-                "random|rush|timing|power|macro|air, default random",
-            ),
-            (
-                "computer",
-                "bool, default true except on the seven mini-games: add a built-in AI player",
-            ),
-            ("step_mul", "int >= 1, default 8: game loops per env step"),
-            (
-                "timeout_ms",
-                "int > 0, default 60000: the limit on every request",
-            ),
-            (
-                "launch_timeout_s",
-                "int, default 120: how long to retry connecting to a launched SC2",
-            ),
-            (
-                "interface",
-                "features|raw, default features: PySC2 feature layers, or raw units",
-            ),
-            (
-                "resolution",
-                "int 8..=256, default 64: screen and minimap size (planes are HxW = this)",
-            ),
-            (
-                "camera_width",
-                "float, default 24: feature-layer camera width in world units",
-            ),
-            ("disable_fog", "bool, default false"),
-            ("save_replay", "path: save a replay there at each game end"),
-            (
-                "base_build",
-                "int: which Versions/Base<N> to launch (default the newest)",
-            ),
-            ("data_version", "hex string: passed as -dataVersion"),
-            (
-                "max_steps",
-                "int: truncate an episode after this many env steps",
-            ),
-            ("trace", "accepted from the host's --trace and ignored"),
-        ];
-        rows.iter()
-            .map(|(k, v)| ((*k).to_owned(), serde_json::Value::String((*v).to_owned())))
-            .collect()
+        ] {
+            assert_eq!(parse(options.clone()).unwrap_err(), want, "for {options}");
+        }
     }
 }

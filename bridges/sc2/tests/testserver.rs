@@ -462,3 +462,57 @@ fn a_missing_data_version_fails_loudly() {
         "{err}"
     );
 }
+
+/// Plays 40 steps of MoveToBeacon on a fresh server with `config` (sending `row` as the host's
+/// action row, if there is a host slot); per step, the events and what slot 0 took.
+fn record_taken(
+    config: serde_json::Value,
+    row: &[i32],
+) -> (Vec<Vec<bot_host_sdk::Event>>, Vec<Vec<i32>>) {
+    let server = TestServer::start(&["--game-loops", "2000"]);
+    let mut config = config;
+    config["options"] = serde_json::json!({ "connect": server.addr(), "timeout_ms": 5000 });
+    let mut p = DirectPool::<Sc2>::new(&config.to_string(), 1).expect("pool");
+    p.reset(&[0], &[5]).expect("reset");
+    let actions: Vec<i32> = row.iter().copied().take(p.action_buffer_len()).collect();
+    let (mut events, mut taken) = (Vec::new(), Vec::new());
+    for _ in 0..40 {
+        p.step(&[0], &actions).expect("step");
+        events.push(p.env_events(0).to_vec());
+        taken.push(p.taken(0, 0).to_vec());
+        assert_eq!(p.taken(0, 1), [-1; 5], "the game's side is unknown");
+        if p.is_done(0) {
+            break;
+        }
+    }
+    (events, taken)
+}
+
+/// Protects `taken` and stand-ins: the scripted bot reports the host row it chose, and a host
+/// slot that delegates every step to `scripted` as its stand-in plays the same game.
+#[test]
+fn a_stand_in_plays_as_its_bot_and_taken_reports_the_rows() {
+    let (ev_bot, rows) = record_taken(
+        serde_json::json!({ "players": ["scripted", "external"] }),
+        &[],
+    );
+    assert!(rows.iter().all(|r| r[0] >= 0), "{rows:?}");
+    assert!(rows.iter().any(|r| r[0] != 0), "scripted only sent no_op");
+    let (ev_stood, rows_stood) = record_taken(
+        serde_json::json!({
+            "players": ["host", "external"], "stand_ins": ["scripted", null]
+        }),
+        &[bot_host_sdk::ACTION_DELEGATE, 0, 0, 0, 0],
+    );
+    assert_eq!(rows_stood, rows);
+    assert_eq!(ev_stood, ev_bot);
+    // A host row that was sent is reported as sent.
+    let (_, host_rows) = record_taken(
+        serde_json::json!({ "players": ["host", "external"] }),
+        &[0, 1, 2, 3, 4],
+    );
+    assert!(
+        host_rows.iter().all(|r| r == &[0, 1, 2, 3, 4]),
+        "{host_rows:?}"
+    );
+}

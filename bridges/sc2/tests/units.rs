@@ -14,7 +14,7 @@ fn create_err(config: serde_json::Value) -> String {
 }
 
 /// Protects the wire encoding: our Request(ping, id=7) is byte-identical to the one
-/// Blizzard's Python classes produce (specs/sc2.md §4: `9a 01 00 88 06 07`).
+/// Blizzard's Python classes produce (docs/sc2.md §4: `9a 01 00 88 06 07`).
 #[test]
 fn ping_encodes_like_blizzards_classes() {
     let r = Request {
@@ -28,19 +28,36 @@ fn ping_encodes_like_blizzards_classes() {
 #[test]
 fn bad_options_are_named() {
     let e = create_err(serde_json::json!({ "options": { "race": "elf" } }));
-    assert!(e.contains("race=`elf`") && e.contains("protoss"), "{e}");
+    assert_eq!(
+        e,
+        "option `race` = \"elf\": expected choice terran | zerg | protoss | random"
+    );
     let e = create_err(serde_json::json!({ "options": { "difficulty": "nightmare" } }));
     assert!(e.contains("difficulty") && e.contains("very_hard"), "{e}");
     let e = create_err(serde_json::json!({ "options": { "bogus": 1 } }));
     assert!(e.contains("unknown option `bogus`"), "{e}");
     let e = create_err(serde_json::json!({ "options": { "step_mul": 0 } }));
-    assert!(e.contains("step_mul=0"), "{e}");
+    assert_eq!(e, "option `step_mul` = 0: expected integer 1..=4294967295");
+    let e = create_err(serde_json::json!({ "options": { "resolution": 300 } }));
+    assert_eq!(e, "option `resolution` = 300: expected integer 8..=256");
+    let e = create_err(serde_json::json!({ "options": { "start_port": 65531 } }));
+    assert_eq!(e, "option `start_port` = 65531: expected integer 0..=65530");
     let e = create_err(serde_json::json!({ "options": { "connect": "nowhere" } }));
     assert!(e.contains("HOST:PORT"), "{e}");
     let e = create_err(serde_json::json!({ "options": { "ladder_server": "127.0.0.1" } }));
     assert!(e.contains("--GamePort") && e.contains("--StartPort"), "{e}");
     let e = create_err(serde_json::json!({ "options": { "start_port": 5000 } }));
-    assert!(e.contains("needs --LadderServer"), "{e}");
+    assert!(
+        e.contains("option `start_port` = 5000") && e.contains("needs --LadderServer"),
+        "{e}"
+    );
+    let e = create_err(serde_json::json!({
+        "players": ["host", "external"], "stand_ins": ["external", null]
+    }));
+    assert!(
+        e.contains("stand_ins[0]: `external`") && e.contains("scripted"),
+        "{e}"
+    );
 }
 
 /// Protects the line-up contract: slot 0 is ours, slot 1 is the game's side.
@@ -75,8 +92,16 @@ fn connect_refuses_several_envs() {
 #[test]
 fn describe_lists_options_bots_and_maps() {
     let d = Sc2::describe();
-    for k in sc2::settings::KNOWN {
-        assert!(d.options.contains_key(*k), "option {k} undocumented");
+    let names: Vec<&str> = d.options.iter().map(|o| o.name.as_str()).collect();
+    assert_eq!(names.len(), 24, "{names:?}");
+    for (name, default) in [
+        ("map", serde_json::json!("MoveToBeacon")),
+        ("step_mul", serde_json::json!(8)),
+        ("camera_width", serde_json::json!(24.0)),
+        ("connect", serde_json::Value::Null),
+    ] {
+        let o = d.options.iter().find(|o| o.name == name).unwrap();
+        assert_eq!(o.default, default, "{name}");
     }
     assert!(d.bots.contains(&d.best));
     assert!(d.bots.iter().any(|b| b == "external"));

@@ -1,4 +1,4 @@
-"""A stand-in SC2 API server for the sc2 bridge's tests (specs/sc2.md section 4).
+"""A stand-in SC2 API server for the sc2 bridge's tests (docs/sc2.md section 4).
 
 It speaks genuine SC2 API bytes through Blizzard's generated message classes
 (`s2clientprotocol` from PyPI) over `websockets`, on ws://127.0.0.1:PORT/sc2api, and simulates a

@@ -7,7 +7,8 @@ mod setup;
 
 use bot_host_sdk::rng::mix_seed;
 use bot_host_sdk::{
-    Bridge, BridgeError, Config, Describe, Driver, EnvOut, EnvSpec, Event, Planes, event_kind,
+    ACTION_DELEGATE, Bridge, BridgeError, Config, Describe, Driver, EnvOut, EnvSpec, Event, Planes,
+    event_kind,
 };
 
 use crate::bots::{BOT_NAMES, Bot};
@@ -26,13 +27,16 @@ pub struct DeepRts {
     settings: Settings,
     /// For each host row, its player (game order).
     host_players: Vec<usize>,
+    /// Per player: whether a host agent drives it (a bot may still stand in for it).
+    is_host: Vec<bool>,
     envs: Vec<Env>,
 }
 
 #[derive(Debug)]
 struct Env {
     game: Game,
-    /// Per player: `Some` when a built-in bot drives it.
+    /// Per player: `Some` when a built-in bot drives it, or stands in for its host slot
+    /// (`Config::bot_of`).
     bots: Vec<Option<Bot>>,
     tracker: Tracker,
     steps: u64,
@@ -86,12 +90,28 @@ impl DeepRts {
     }
 }
 
+/// The action-set index a host agent would send for player `p` to play `a` now, in the order
+/// the step applies actions (earlier players' actions already done).
+///
+/// Every action of the `16` set, and every action of `seed13` other than the three it lacks, is
+/// its own index. A bot may still choose NoAction, PreviousUnit or NextUnit under `seed13`
+/// (the `rules` bot steers its selection with them). None of the 13 gives a unit an order
+/// that these leave alone, so they are reported as an index that does nothing now: the first
+/// action that is illegal at this point (an illegal action is a no-op, and the host's would
+/// only add an `ACTION_FAILED` event). The selection change of PreviousUnit/NextUnit has no
+/// `seed13` encoding at all. In the rare state where all 13 would act, no index does
+/// nothing; index 0 (MoveLeft) is reported then.
+fn host_index(game: &Game, p: usize, a: Action, set: ActionSet) -> i32 {
+    let acts = set.actions();
+    let i = acts
+        .iter()
+        .position(|&x| x == a)
+        .unwrap_or_else(|| acts.iter().position(|&x| !game.is_legal(p, x)).unwrap_or(0));
+    i as i32
+}
+
 impl Bridge for DeepRts {
     fn describe() -> Describe {
-        let mut opts = serde_json::Map::new();
-        for (name, text) in OPTIONS {
-            opts.insert(name.to_owned(), serde_json::Value::String(text.to_owned()));
-        }
         Describe {
             name: "deeprts".into(),
             version: env!("CARGO_PKG_VERSION").into(),
@@ -102,7 +122,7 @@ impl Bridge for DeepRts {
             bots: BOT_NAMES.iter().map(|s| (*s).to_owned()).collect(),
             best: "rules".into(),
             maps: Map::builtin_names(),
-            options: opts,
+            options: bot_host_sdk::options::describe(OPTIONS),
         }
     }
 
@@ -119,17 +139,23 @@ impl Bridge for DeepRts {
         let tiles = map.tiles.len();
         // Each env gets its own freshly built game and bots: a clone would keep only the
         // lengths of the preallocated buffers, not their capacity, and allocate while playing.
+        // Bots own their random streams, so a stand-in changes no other slot's play.
         let make_env = || -> Result<Env, BridgeError> {
+            let bots = (0..players.len())
+                .map(|p| match config.bot_of(&players, p) {
+                    None => Ok(None),
+                    Some(name) => Bot::by_name(name, tiles).map(Some).ok_or_else(|| {
+                        BridgeError(format!(
+                            "player {p}: unknown bot {name:?} (valid: {})",
+                            BOT_NAMES.join(", ")
+                        ))
+                    }),
+                })
+                .collect::<Result<Vec<_>, _>>()?;
             Ok(Env {
                 game: Game::new(map, settings.config.clone(), players.len(), 0)
                     .map_err(BridgeError)?,
-                bots: players
-                    .iter()
-                    .map(|d| match d {
-                        Driver::Bridge(name) => Bot::by_name(name, tiles),
-                        _ => None,
-                    })
-                    .collect(),
+                bots,
                 tracker: Tracker::default(),
                 steps: 0,
                 over: true,
@@ -148,11 +174,13 @@ impl Bridge for DeepRts {
             .filter(|(_, d)| **d == Driver::Host)
             .map(|(i, _)| i)
             .collect();
+        let is_host = players.iter().map(|d| *d == Driver::Host).collect();
         let spec = setup::spec(&settings, &players);
         Ok(DeepRts {
             spec,
             settings,
             host_players,
+            is_host,
             envs,
         })
     }
@@ -188,26 +216,38 @@ impl Bridge for DeepRts {
     ) -> Result<(), BridgeError> {
         let set = self.settings.actions;
         let e = &mut self.envs[env];
-        if e.over {
-            return Err(BridgeError(format!(
-                "env {env}: episode is over; reset it first"
-            )));
-        }
         e.game.clear_events();
         let n = e.game.players().len();
         let mut chosen = [Action::NoAction; MAX_PLAYERS];
+        // Per player: whether a bot chose its action (and reports it in `taken`).
+        let mut by_bot = [false; MAX_PLAYERS];
         let mut row = 0;
         for (p, c) in chosen.iter_mut().enumerate().take(n) {
-            *c = match &mut e.bots[p] {
-                Some(bot) => bot.act(&e.game, p, set),
-                None => {
-                    let a = set.actions()[actions[row] as usize];
-                    row += 1;
-                    a
+            let host = if self.is_host[p] {
+                row += 1;
+                Some(actions[row - 1])
+            } else {
+                None
+            };
+            *c = match (host, &mut e.bots[p]) {
+                (Some(a), _) if a != ACTION_DELEGATE => set.actions()[a as usize],
+                // A bot's own slot, or a host slot that delegated to its stand-in (the SDK
+                // refuses a delegation from a slot without one).
+                (_, Some(bot)) => {
+                    by_bot[p] = true;
+                    bot.act(&e.game, p, set)
+                }
+                (_, None) => {
+                    return Err(BridgeError(format!(
+                        "env {env}: player {p} delegated its action but has no stand-in bot"
+                    )));
                 }
             };
         }
         for (p, &a) in chosen.iter().enumerate().take(n) {
+            if by_bot[p] {
+                out.taken(p)[0] = host_index(&e.game, p, a, set);
+            }
             if !e.game.do_action(p, a) {
                 let idx = set.actions().iter().position(|&x| x == a).unwrap_or(0);
                 out.events.push(Event {

@@ -1,4 +1,4 @@
-//! The selection-based actions (games.md §1.3) and their legality.
+//! The selection-based actions (docs/games.md §1.3) and their legality.
 //!
 //! Every action is planned first ([`Game::plan`]); an action is legal exactly when its plan does
 //! something, so the mask and the effect can never disagree. Illegal actions are no-ops, never
@@ -122,7 +122,7 @@ pub enum ActionSet {
     /// All 16 actions, index = id − 1 (the default).
     Full16,
     /// The seed paper's 13: the 16 without PreviousUnit, NextUnit and NoAction (the reading of
-    /// games.md §5). Without selection actions, the selection follows unit creation, and an
+    /// docs/games.md §5). Without selection actions, the selection follows unit creation, and an
     /// empty selection falls back to the player's first unit.
     Seed13,
 }

@@ -1,4 +1,4 @@
-//! Combat (games.md §1.2): chase until in range, hit every `tickModifier` ticks with the HEAD
+//! Combat (docs/games.md §1.2): chase until in range, hit every `tickModifier` ticks with the HEAD
 //! damage formula, and an idle victim retaliates. Lava damage goes through the same
 //! [`Game::apply_damage`].
 

@@ -1,5 +1,5 @@
-//! The game's config flags (games.md §1.7) and the compatibility switches for the original's
-//! bugs (games.md §6).
+//! The game's config flags (docs/games.md §1.7) and the compatibility switches for the original's
+//! bugs (docs/games.md §6).
 
 /// Engine flags. [`GameConfig::original_defaults`] is the original's `Config::defaults()`.
 #[derive(Debug, Clone, PartialEq)]

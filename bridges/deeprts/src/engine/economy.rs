@@ -1,4 +1,4 @@
-//! Economy (games.md §1.1, §1.2): harvesting and delivering, building structures, training
+//! Economy (docs/games.md §1.1, §1.2): harvesting and delivering, building structures, training
 //! units, food.
 
 use super::Game;

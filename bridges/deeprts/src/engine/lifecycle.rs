@@ -1,4 +1,4 @@
-//! Units coming and going (games.md §1.2): a slot for each new unit, its footprint put on and
+//! Units coming and going (docs/games.md §1.2): a slot for each new unit, its footprint put on and
 //! taken off the map, lava entries noted, death with every reference to the dead slot cleared,
 //! and the direct set-up calls tests and custom scenarios use.
 

@@ -1,5 +1,5 @@
 //! Tiles and maps: the tile kinds and their properties, the Tiled-style JSON format with its
-//! tile-id ranges (games.md §1.5), validation that names the file and the cell, and the maps
+//! tile-id ranges (docs/games.md §1.5), validation that names the file and the cell, and the maps
 //! this project authored (embedded, so the plugin works from any directory).
 
 use std::fmt;

@@ -1,4 +1,4 @@
-//! The native Deep RTS engine (games.md §1): a plain Rust module that knows nothing about the
+//! The native Deep RTS engine (docs/games.md §1): a plain Rust module that knows nothing about the
 //! plugin SDK's bridge side, so benchmarks and tests drive it directly.
 //!
 //! One [`Game::update`] is one tick: every live unit runs its state, then lava burns, then the

@@ -1,4 +1,4 @@
-//! Walking (games.md §1.2): a unit leaves its tile every `tickModifier × walk modifier` ticks
+//! Walking (docs/games.md §1.2): a unit leaves its tile every `tickModifier × walk modifier` ticks
 //! (the modifier of the tile being left), along a shortest 8-connected path. A blocked next
 //! tile ends the walk, as in the original.
 

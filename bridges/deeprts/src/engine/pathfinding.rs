@@ -1,4 +1,4 @@
-//! Shortest paths on 8-connected tiles (games.md §1.2; the original uses Jump Point Search, any
+//! Shortest paths on 8-connected tiles (docs/games.md §1.2; the original uses Jump Point Search, any
 //! correct shortest path will do). Breadth-first search with buffers allocated once per game:
 //! a generation stamp instead of clearing, a fixed queue, a parent array. No allocation per call.
 

@@ -1,5 +1,5 @@
 //! A player: resources, food, selection, its units in creation order, statistics, the defeat
-//! rule and the score (games.md §1.3, §1.4).
+//! rule and the score (docs/games.md §1.3, §1.4).
 
 use super::units::{NONE, UnitKind};
 

@@ -1,4 +1,4 @@
-//! Unit types, their fixed statistics (games.md §1.1) and the per-unit record the engine ticks.
+//! Unit types, their fixed statistics (docs/games.md §1.1) and the per-unit record the engine ticks.
 
 /// Unit type ids as the original numbers them (`Constants.h`). The original's Peon (2) is built
 /// as a Peasant and never exists in a game, so it has no variant here.
@@ -51,7 +51,7 @@ impl UnitKind {
     }
 }
 
-/// The fixed statistics of a unit type (games.md §1.1, HEAD values).
+/// The fixed statistics of a unit type (docs/games.md §1.1, HEAD values).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct UnitStats {
     pub name: &'static str,

@@ -1,4 +1,4 @@
-//! The nine global actions and the rule actor that carries them out (games.md §3.4;
+//! The nine global actions and the rule actor that carries them out (docs/games.md §3.4;
 //! `engine/rule_actor.*`, `game_MC/mc_rule_actor.cc:ActByState`).
 //!
 //! A decision gathers what the player knows ([`Preload`]), turns a set of switched-on

@@ -1,4 +1,4 @@
-//! Where units go: kiting for HIT_AND_RUN and the barracks site (games.md §3.4;
+//! Where units go: kiting for HIT_AND_RUN and the barracks site (docs/games.md §3.4;
 //! `engine/rule_actor.cc:hit_and_run`, `engine/game_env.cc:FindClosestPlaceWithDistance`,
 //! `FindEmptyPlaceNearby`).
 

@@ -1,4 +1,4 @@
-//! `AI_HIT_AND_RUN` (games.md §3.5; `mc_rule_actor.cc:GetActHitAndRunState`).
+//! `AI_HIT_AND_RUN` (docs/games.md §3.5; `mc_rule_actor.cc:GetActHitAndRunState`).
 
 use crate::actions::{
     ATTACK, ActionSet, BUILD_BARRACKS, BUILD_RANGE, BUILD_WORKER, DEFEND, HIT_AND_RUN, NUM_ACTIONS,

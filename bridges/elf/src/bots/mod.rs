@@ -1,5 +1,5 @@
 //! Built-in players: ELF's two rule-based opponents and a uniform random player
-//! (games.md §3.5). Each decides every its own number of ticks.
+//! (docs/games.md §3.5). Each decides every its own number of ticks.
 
 mod hitandrun;
 mod random;
@@ -7,7 +7,10 @@ mod simple;
 
 use bot_host_sdk::Rng;
 
-use crate::actions::{ActionSet, NUM_ACTIONS, RuleActor, single};
+use crate::actions::{
+    ATTACK, ATTACK_IN_RANGE, ActionSet, BUILD_BARRACKS, BUILD_MELEE, BUILD_RANGE, BUILD_WORKER,
+    DEFEND, HIT_AND_RUN, IDLE, NUM_ACTIONS, RuleActor, single,
+};
 use crate::game::Game;
 
 pub use hitandrun::hit_and_run_state;
@@ -53,7 +56,37 @@ pub fn act(game: &mut Game, actor: &mut RuleActor, player: u8, cheat: bool, stat
     actor.send(game);
 }
 
-/// One decision of a built-in bot. Returns the action index for `Random` (else `None`).
+/// The actions in the order the rule actor applies them (`MCRuleActor::ActByState`); a unit
+/// ordered by two of them keeps the later order.
+const APPLY_ORDER: [usize; NUM_ACTIONS - 1] = [
+    BUILD_WORKER,
+    BUILD_BARRACKS,
+    BUILD_MELEE,
+    BUILD_RANGE,
+    ATTACK,
+    HIT_AND_RUN,
+    ATTACK_IN_RANGE,
+    DEFEND,
+];
+
+/// The host's encoding (one of the nine action indices) of a decision that switched on the
+/// actions of `state`.
+///
+/// `simple` and `hitandrun` switch on several actions at once, which no single host action
+/// encodes exactly; this is the switched-on action applied last, whose orders prevail for the
+/// units it orders (the orders of the others, mostly builds, are not encoded). No action
+/// switched on is `idle`, whose effect (idle workers gather) every decision has.
+pub fn host_action(state: &ActionSet) -> usize {
+    APPLY_ORDER
+        .iter()
+        .rev()
+        .copied()
+        .find(|&a| state[a])
+        .unwrap_or(IDLE)
+}
+
+/// One decision of a built-in bot. Returns what it played in the host's encoding (for
+/// `Random`, exactly the action it drew; else [`host_action`] of its switched-on actions).
 pub fn bot_decide(
     kind: BotKind,
     game: &mut Game,
@@ -62,21 +95,27 @@ pub fn bot_decide(
     cheat: bool,
     all_legal: bool,
     rng: &mut Rng,
-) -> Option<usize> {
+) -> usize {
     actor.gather_info(game, player, cheat);
-    let (state, chosen) = match kind {
-        BotKind::Simple => (simple_state(&actor.pre), None),
-        BotKind::HitAndRun => (hit_and_run_state(&actor.pre), None),
+    let (state, played) = match kind {
+        BotKind::Simple => {
+            let s = simple_state(&actor.pre);
+            (s, host_action(&s))
+        }
+        BotKind::HitAndRun => {
+            let s = hit_and_run_state(&actor.pre);
+            (s, host_action(&s))
+        }
         BotKind::Random => {
             let mut mask = [1u8; NUM_ACTIONS];
             if !all_legal {
                 actor.effective_mask(game, &mut mask);
             }
             let a = pick_uniform(&mask, rng);
-            (single(a), Some(a))
+            (single(a), a)
         }
     };
     actor.plan(game, &state);
     actor.send(game);
-    chosen
+    played
 }

@@ -1,4 +1,4 @@
-//! `AI_SIMPLE` (games.md §3.5; `mc_rule_actor.cc:GetActSimpleState`).
+//! `AI_SIMPLE` (docs/games.md §3.5; `mc_rule_actor.cc:GetActSimpleState`).
 
 use crate::actions::{
     ATTACK, ATTACK_IN_RANGE, ActionSet, BUILD_BARRACKS, BUILD_MELEE, BUILD_WORKER, DEFEND,

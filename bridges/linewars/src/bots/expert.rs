@@ -1,4 +1,4 @@
-//! The 2017 hand-coded expert (`deep-line-wars@5f3a679:rl/hard_code_1/Main.py`; games.md 2.1).
+//! The 2017 hand-coded expert (`deep-line-wars@5f3a679:rl/hard_code_1/Main.py`; docs/games.md 2.1).
 //!
 //! Called every 10 ticks, it alternates two modes:
 //! - *build*: tower type = `floor(builds / 10)` among the towers of the player's level (level 0:
@@ -15,7 +15,7 @@
 //! in the original; the original would raise `IndexError` for an x past the map edge (player 1)
 //! or wrap to column W-1 (player 2, numpy's negative index), here that build simply fails.
 
-use crate::engine::{Game, rules::TOWER_COUNT};
+use crate::engine::{Command, Game, rules::TOWER_COUNT};
 
 const BUILDINGS_PER_LEVEL: u32 = 10;
 const SPAWNS_PER_UNIT_TYPE: u32 = 10;
@@ -92,8 +92,11 @@ impl Expert {
         }
     }
 
-    /// One call of the expert for player `p` (the bridge calls it every 10 ticks).
-    pub fn act(&mut self, game: &mut Game, p: usize) {
+    /// One call of the expert for player `p` (the bridge calls it every 10 ticks). Returns the
+    /// order it carried out, if any: a tower built (at its snake site, not at the cursor) or
+    /// a unit bought.
+    pub fn act(&mut self, game: &mut Game, p: usize) -> Option<Command> {
+        let mut done = None;
         if !self.spending {
             let kind =
                 Self::tower_kind(game, (self.build_successes / BUILDINGS_PER_LEVEL) as usize);
@@ -103,6 +106,7 @@ impl Expert {
                 if game.build_tower(p, kind, x, self.snake_y) {
                     self.build_successes += 1;
                     self.advance_snake(game.height());
+                    done = Some(Command::BuildTower(kind as u8));
                 }
                 self.spending = true;
             }
@@ -113,14 +117,16 @@ impl Expert {
             if !game.can_buy_unit(p, kind) {
                 self.spending = false;
                 self.spawn_counter = 0;
-                return;
+                return None;
             }
             self.spawn_counter += 1;
             game.buy_unit(p, kind);
+            done = Some(Command::BuyUnit(kind as u8));
             if self.spawn_counter.is_multiple_of(BUYS_PER_SPEND) {
                 self.spending = false;
             }
         }
         self.iteration += 1;
+        done
     }
 }

@@ -7,7 +7,7 @@ pub mod expert;
 
 pub use expert::Expert;
 
-use crate::engine::Game;
+use crate::engine::{Command, Game};
 
 /// The names accepted in `players` (besides `"host"`).
 pub const BOT_NAMES: &[&str] = &["expert", "idle"];
@@ -35,12 +35,12 @@ impl Bot {
         }
     }
 
-    /// Act for player `p` if the game says bots are due this tick.
-    pub fn maybe_act(&mut self, game: &mut Game, p: usize) {
-        if let Bot::Expert(e) = self
-            && game.bot_due()
-        {
-            e.act(game, p);
+    /// Act for player `p` if the game says bots are due this tick; returns the order carried
+    /// out, if any.
+    pub fn maybe_act(&mut self, game: &mut Game, p: usize) -> Option<Command> {
+        match self {
+            Bot::Expert(e) if game.bot_due() => e.act(game, p),
+            _ => None,
         }
     }
 }

@@ -12,14 +12,15 @@ mod options;
 pub use options::{CostMode, OPTIONS, RewardMode, Settings, SlotKind};
 
 use bot_host_sdk::{
-    ActionLayout, ActionSpec, Bridge, BridgeError, Config, Describe, Dtype, EnvOut, EnvSpec, Event,
-    Planes, PlanesSpec, PlayerSlot, RenderSpec, VectorSpec, event_kind, rng::mix_seed,
+    ACTION_DELEGATE, ActionLayout, ActionSpec, Bridge, BridgeError, Config, Describe, Dtype,
+    EnvOut, EnvSpec, Event, Planes, PlanesSpec, PlayerSlot, RenderSpec, VectorSpec, event_kind,
+    rng::mix_seed,
 };
 
 use crate::bots::{BOT_NAMES, Bot};
 use crate::engine::map::NAMED_MAPS;
 use crate::engine::observation::{self, CHANNELS, FEATURES, PLANE_NAMES, VECTOR_NAMES};
-use crate::engine::{ActionResult, EventKind, Game, GameEvent, render};
+use crate::engine::{ActionResult, ActionSet, Command, EventKind, Game, GameEvent, render};
 
 /// Bridge-defined event kind: a tower decayed away (HEAD rules).
 pub const EVENT_TOWER_LOST: u32 = event_kind::EVENT_BRIDGE_DEFINED;
@@ -27,8 +28,11 @@ pub const EVENT_TOWER_LOST: u32 = event_kind::EVENT_BRIDGE_DEFINED;
 /// Who drives one slot of one env.
 #[derive(Debug, Clone)]
 enum Driver {
-    /// A host agent reading action row `row`.
-    Host(usize),
+    /// A host agent reading action row `row`; `stand_in` plays the steps it delegates.
+    Host {
+        row: usize,
+        stand_in: Option<Bot>,
+    },
     Bot(Bot),
 }
 
@@ -36,8 +40,6 @@ enum Driver {
 struct Env {
     game: Game,
     drivers: [Driver; 2],
-    started: bool,
-    done: bool,
     episodes: u64,
 }
 
@@ -147,6 +149,24 @@ fn sdk_event(e: &GameEvent) -> Event {
     }
 }
 
+/// The action a host agent would send for a slot whose bot carried out `did` (its first order
+/// of the step) in action set `set`.
+///
+/// Bots decide at another level than a host agent: the expert acts on its own tick schedule
+/// (every 10 ticks, so not at all in most `head` steps and several times in a step of more
+/// than 10 ticks), and builds at a site of its own rather than at the cursor. The report is the
+/// host action with the same effect, as far as one exists: a unit bought is that unit's buy
+/// action; a tower built is the build action of that tower type (a host's would build at its
+/// cursor: the site has no host encoding); a step with no order is the no-op, which `seed12`
+/// lacks, so there it is the build of the non-existent tower 3, which never changes anything.
+fn host_action(set: ActionSet, did: Option<Command>) -> i32 {
+    let noop = set
+        .index_of(Command::NoOp)
+        .or_else(|| set.index_of(Command::BuildTower(3)))
+        .unwrap_or(0);
+    did.and_then(|c| set.index_of(c)).unwrap_or(noop) as i32
+}
+
 impl Bridge for LineWars {
     fn describe() -> Describe {
         Describe {
@@ -158,10 +178,7 @@ impl Bridge for LineWars {
             bots: BOT_NAMES.iter().map(|b| (*b).to_owned()).collect(),
             best: "expert".into(),
             maps: NAMED_MAPS.iter().map(|(n, _, _)| (*n).to_owned()).collect(),
-            options: OPTIONS
-                .iter()
-                .map(|(k, v)| ((*k).to_owned(), serde_json::Value::String((*v).to_owned())))
-                .collect(),
+            options: bot_host_sdk::options::describe(OPTIONS),
         }
     }
 
@@ -169,18 +186,35 @@ impl Bridge for LineWars {
         let settings = Settings::from_config(config)?;
         let spec = Self::make_spec(&settings);
         let mut host_players = Vec::new();
-        let drivers: [Driver; 2] = std::array::from_fn(|p| match &settings.slots[p] {
-            SlotKind::Host => {
-                host_players.push(p);
-                Driver::Host(host_players.len() - 1)
-            }
-            SlotKind::Bot(name) => Driver::Bot(Bot::by_name(name).unwrap_or(Bot::Idle)),
-        });
+        let mut drivers = Vec::with_capacity(2);
+        for (p, slot) in settings.slots.iter().enumerate() {
+            drivers.push(match slot {
+                SlotKind::Host => {
+                    host_players.push(p);
+                    // The SDK has checked the name against `describe().bots`.
+                    let stand_in = match config.stand_in(p) {
+                        None => None,
+                        Some(name) => Some(Bot::by_name(name).ok_or_else(|| {
+                            BridgeError(format!(
+                                "stand_ins: unknown bot `{name}` for player {p} (valid: {})",
+                                BOT_NAMES.join(", ")
+                            ))
+                        })?),
+                    };
+                    Driver::Host {
+                        row: host_players.len() - 1,
+                        stand_in,
+                    }
+                }
+                SlotKind::Bot(name) => Driver::Bot(Bot::by_name(name).unwrap_or(Bot::Idle)),
+            });
+        }
+        let drivers: [Driver; 2] = drivers
+            .try_into()
+            .map_err(|_| BridgeError::new("linewars has exactly 2 player slots"))?;
         let env = Env {
             game: Game::new(settings.game.clone()),
             drivers,
-            started: false,
-            done: false,
             episodes: 0,
         };
         Ok(LineWars {
@@ -200,12 +234,14 @@ impl Bridge for LineWars {
         e.game.reset(mix_seed(seed));
         e.game.events.clear();
         for d in &mut e.drivers {
-            if let Driver::Bot(b) = d {
-                b.reset();
+            match d {
+                Driver::Bot(b)
+                | Driver::Host {
+                    stand_in: Some(b), ..
+                } => b.reset(),
+                Driver::Host { stand_in: None, .. } => {}
             }
         }
-        e.started = true;
-        e.done = false;
         e.episodes += 1;
         self.observe(env, out);
         Ok(())
@@ -219,16 +255,24 @@ impl Bridge for LineWars {
     ) -> Result<(), BridgeError> {
         let set = self.settings.actions;
         let e = &mut self.envs[env];
-        if !e.started {
-            return Err(BridgeError(format!(
-                "env {env}: not reset yet; reset it first"
-            )));
+        // Per player: whether a bot plays this step (its own slot, or a delegating host slot's
+        // stand-in), and the first order it carried out.
+        let mut by_bot = [false; 2];
+        for (p, d) in e.drivers.iter().enumerate() {
+            by_bot[p] = match d {
+                Driver::Bot(_) => true,
+                Driver::Host { row, stand_in } if actions[*row] == ACTION_DELEGATE => {
+                    if stand_in.is_none() {
+                        return Err(BridgeError(format!(
+                            "env {env}: player {p} delegated its action but has no stand-in bot"
+                        )));
+                    }
+                    true
+                }
+                Driver::Host { .. } => false,
+            };
         }
-        if e.done {
-            return Err(BridgeError(format!(
-                "env {env}: episode is over; reset it first"
-            )));
-        }
+        let mut played: [Option<Command>; 2] = [None; 2];
         let game = &mut e.game;
         game.events.clear();
         let lost_before = [game.player(0).health_lost, game.player(1).health_lost];
@@ -238,21 +282,33 @@ impl Bridge for LineWars {
                 break;
             }
             for (p, d) in e.drivers.iter_mut().enumerate() {
-                match d {
-                    Driver::Host(row) if t == 0 => {
-                        let a = actions[*row] as usize;
-                        let r = game.apply(p, set.command(a));
-                        shaping[p] += r.shaping();
-                        if r == ActionResult::Failed {
-                            let ev = GameEvent::new(EventKind::ActionFailed, p).value(a as f32);
-                            game.log_event(ev);
+                let bot = match d {
+                    Driver::Host {
+                        stand_in: Some(b), ..
+                    } if by_bot[p] => b,
+                    Driver::Host { row, .. } => {
+                        if t == 0 {
+                            let a = actions[*row] as usize;
+                            let r = game.apply(p, set.command(a));
+                            shaping[p] += r.shaping();
+                            if r == ActionResult::Failed {
+                                let ev = GameEvent::new(EventKind::ActionFailed, p).value(a as f32);
+                                game.log_event(ev);
+                            }
                         }
+                        continue;
                     }
-                    Driver::Host(_) => {}
-                    Driver::Bot(b) => b.maybe_act(game, p),
-                }
+                    Driver::Bot(b) => b,
+                };
+                let did = bot.maybe_act(game, p);
+                played[p] = played[p].or(did);
             }
             game.tick();
+        }
+        for p in 0..2 {
+            if by_bot[p] {
+                out.taken(p)[0] = host_action(set, played[p]);
+            }
         }
         let outcome = game.outcome();
         for (row, &p) in self.host_players.iter().enumerate() {
@@ -279,7 +335,6 @@ impl Bridge for LineWars {
             out.events.push(Event::default());
         }
         if outcome.is_some() {
-            e.done = true;
             out.set_terminated(true);
         }
         self.observe(env, out);

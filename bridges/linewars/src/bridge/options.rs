@@ -1,8 +1,11 @@
-//! The bridge's options and line-up, read from the host's [`Config`] (slow path only).
+//! The bridge's options ([`OPTIONS`], checked by the SDK's table parser) and line-up, read
+//! from the host's [`Config`] (slow path only).
 
+use bot_host_sdk::options::{Kind, OptionDef, Options};
 use bot_host_sdk::{BridgeError, Config, Driver};
 
 use crate::bots::{BOT_NAMES, Bot};
+use crate::engine::map::{MAX_HEIGHT, MAX_WIDTH, MIN_HEIGHT, MIN_WIDTH};
 use crate::engine::{ActionSet, Compat, GameConfig, MapSize, RuleSet, Rules};
 
 /// Per-step reward of a host slot.
@@ -31,81 +34,123 @@ pub enum SlotKind {
     Bot(String),
 }
 
-/// Every option, with its description for `describe()`.
-pub const OPTIONS: &[(&str, &str)] = &[
-    (
+const fn flag(name: &'static str, doc: &'static str) -> OptionDef {
+    OptionDef::new(name, Kind::bool(false), doc)
+}
+
+/// Every option: name, type with default and allowed values, meaning. One table gives both
+/// `describe()` and the parser; the `compat_*` flags default to `compat_2017`'s choice, so an
+/// unset one follows it.
+pub const OPTIONS: &[OptionDef] = &[
+    OptionDef::new(
         "map",
-        "string, default \"30x11\": a named size (30x11, 24x24, 11x11, 12x11, 22x22, 40x30, 64x64), any \"<W>x<H>\" (W 4..=128, H 2..=128), or a .json map file {\"width\", \"height\"}",
+        Kind::text("30x11"),
+        "a named size (30x11, 24x24, 11x11, 12x11, 22x22, 40x30, 64x64), any \"<W>x<H>\" \
+         (W 4..=128, H 2..=128), or a .json map file {\"width\", \"height\"}",
     ),
-    ("width", "integer, overrides the map's width (4..=128)"),
-    ("height", "integer, overrides the map's height (2..=128)"),
-    (
+    OptionDef::new(
+        "width",
+        Kind::OptInt {
+            min: MIN_WIDTH as i64,
+            max: MAX_WIDTH as i64,
+        },
+        "overrides the map's width",
+    ),
+    OptionDef::new(
+        "height",
+        Kind::OptInt {
+            min: MIN_HEIGHT as i64,
+            max: MAX_HEIGHT as i64,
+        },
+        "overrides the map's height",
+    ),
+    OptionDef::new(
         "rules",
-        "\"2017\" (default: the paper-era original) or \"head\" (hp 40/80/140/190, gold 50, towers fire every tick, decay, raise income)",
+        Kind::choice("2017", RuleSet::NAMES),
+        "\"2017\" (the paper-era original) or \"head\" (hp 40/80/140/190, gold 50, towers fire \
+         every tick, decay, raise income)",
     ),
-    (
+    OptionDef::new(
         "actions",
-        "\"dlw13\" (default, the 2017 original's 13), \"seed12\" (4 cursor, 4 build, 4 spawn; the 4th build is the dead tower 3), or \"head12\" (HEAD's dir() order)",
+        Kind::choice("dlw13", ActionSet::NAMES),
+        "\"dlw13\" (the 2017 original's 13), \"seed12\" (4 cursor, 4 build, 4 spawn; the 4th \
+         build is the dead tower 3), or \"head12\" (HEAD's dir() order)",
     ),
-    (
+    OptionDef::new(
         "tick_limit",
-        "integer, default 6000 (600 game-seconds): the game is then decided on health, a tie going to player 1; 0 = no limit",
+        Kind::int(6000, 0, 100_000_000),
+        "ticks (6000 = 600 game-seconds) after which the game is decided on health, a tie \
+         going to player 1; 0 = no limit",
     ),
-    (
+    OptionDef::new(
         "frame_skip",
-        "integer >= 1, ticks per environment step; default 10 for 2017 (agents acted every 10 ticks) and 1 for head",
+        Kind::OptInt {
+            min: 1,
+            max: 10_000,
+        },
+        "ticks per environment step; default 10 for 2017 (agents acted every 10 ticks) and 1 \
+         for head",
     ),
-    (
+    OptionDef::new(
         "reward",
-        "\"terminal\" (default: +-1 at the end) or \"shaped\" (the original's +0.1 success / -1 failure per action, +-1 at the end)",
+        Kind::choice("terminal", &["terminal", "shaped"]),
+        "\"terminal\" (+-1 at the end) or \"shaped\" (the original's +0.1 success / -1 \
+         failure per action, +-1 at the end)",
     ),
-    (
+    OptionDef::new(
         "cost",
-        "\"health_lost\" (default: health this slot lost this step) or \"none\"",
+        Kind::choice("health_lost", &["health_lost", "none"]),
+        "\"health_lost\" (health this slot lost this step) or \"none\"",
     ),
-    (
+    OptionDef::new(
         "build_anywhere",
-        "bool, default true: towers anywhere but the goal columns; false = own side of the mid columns only",
+        Kind::bool(true),
+        "towers anywhere but the goal columns; false = own side of the mid columns only",
     ),
-    (
+    OptionDef::new(
         "render_scale",
-        "integer 1..=32, default 8: pixels per cell of render()",
+        Kind::int(8, 1, 32),
+        "pixels per cell of render()",
     ),
-    (
+    OptionDef::new(
         "compat_2017",
-        "bool, default false: every 2017 quirk below at once (for fidelity measurements); an explicit compat_* option overrides it",
+        Kind::bool(false),
+        "every 2017 quirk below at once (for fidelity measurements); an explicit compat_* \
+         option overrides it",
     ),
-    (
+    flag(
         "compat_armor_bug",
-        "bool: damage = randint - min(0, armor - pen), armor never reduces damage",
+        "damage = randint - min(0, armor - pen), armor never reduces damage",
     ),
-    (
+    flag(
         "compat_reload_bug",
-        "bool: reload counted per target, so a ready tower checks only the first enemy unit",
+        "reload counted per target, so a ready tower checks only the first enemy unit",
     ),
-    (
+    flag(
         "compat_queue_bug",
-        "bool: a queued purchase is charged again (and raises income again) on every retry, newest first, dropped if unaffordable",
+        "a queued purchase is charged again (and raises income again) on every retry, newest \
+         first, dropped if unaffordable",
     ),
-    (
+    flag(
         "compat_overkill",
-        "bool: dead and scored units stay targetable until removed; each killing hit pays the bounty again",
+        "dead and scored units stay targetable until removed; each killing hit pays the \
+         bounty again",
     ),
-    (
+    flag(
         "compat_skip_after_removal",
-        "bool: removing a unit skips the next unit's move that tick",
+        "removing a unit skips the next unit's move that tick",
     ),
-    (
+    flag(
         "compat_cursor_clamp",
-        "bool: the cursor x is clamped to 1..=W-1 in absolute coordinates for both players",
+        "the cursor x is clamped to 1..=W-1 in absolute coordinates for both players",
     ),
-    (
+    flag(
         "compat_spawn_grid",
-        "bool: spawn rows from the original's one-unit-per-cell grid",
+        "spawn rows from the original's one-unit-per-cell grid",
     ),
-    (
+    flag(
         "compat_tick_limit",
-        "bool: the original plays one tick past the limit",
+        "the original plays one tick past the limit",
     ),
 ];
 
@@ -119,32 +164,6 @@ pub struct Settings {
     pub cost: CostMode,
     pub render_scale: usize,
     pub slots: [SlotKind; 2],
-}
-
-fn choice<T>(
-    config: &Config,
-    key: &str,
-    default: &str,
-    names: &[&str],
-    parse: impl Fn(&str) -> Option<T>,
-) -> Result<T, BridgeError> {
-    let v: String = config.option(key, default.to_owned())?;
-    parse(&v).ok_or_else(|| {
-        BridgeError(format!(
-            "option `{key}` = \"{v}\" is not one of: {}",
-            names.join(", ")
-        ))
-    })
-}
-
-fn int_in(config: &Config, key: &str, default: i64, lo: i64, hi: i64) -> Result<i64, BridgeError> {
-    let v: i64 = config.option(key, default)?;
-    if !(lo..=hi).contains(&v) {
-        return Err(BridgeError(format!(
-            "option `{key}` = {v} is outside {lo}..={hi}"
-        )));
-    }
-    Ok(v)
 }
 
 /// The default line-up: a host agent as player 1 against the expert.
@@ -181,60 +200,45 @@ fn slots(config: &Config) -> Result<[SlotKind; 2], BridgeError> {
 
 impl Settings {
     pub fn from_config(config: &Config) -> Result<Settings, BridgeError> {
-        let known: Vec<&str> = OPTIONS.iter().map(|(k, _)| *k).collect();
-        config.check_known_options(&known)?;
-        let set = choice(config, "rules", "2017", RuleSet::NAMES, RuleSet::parse)?;
+        let o = Options::parse(OPTIONS, config)?;
+        // The table admits only the names `parse` knows; the fallbacks are never taken.
+        let set = RuleSet::parse(o.str("rules")).unwrap_or(RuleSet::Paper2017);
         let mut rules = Rules::new(set);
-        let all: bool = config.option("compat_2017", false)?;
-        let mut compat = if all { Compat::ALL } else { Compat::default() };
+        let mut compat = if o.bool("compat_2017") {
+            Compat::ALL
+        } else {
+            Compat::default()
+        };
         for name in Compat::NAMES {
             let flag = compat.flag_mut(name).expect("every listed name has a flag");
-            *flag = config.option(name, *flag)?;
+            if o.is_set(name) {
+                *flag = o.bool(name);
+            }
         }
         rules.compat = compat;
-        rules.build_anywhere = config.option("build_anywhere", true)?;
+        rules.build_anywhere = o.bool("build_anywhere");
 
-        let map_name: String = config.option("map", "30x11".to_owned())?;
+        let map_name = o.str("map");
         let map =
-            MapSize::resolve(&map_name).map_err(|e| BridgeError(format!("option `map`: {e}")))?;
-        let width = config.option("width", map.width as i64)?;
-        let height = config.option("height", map.height as i64)?;
+            MapSize::resolve(map_name).map_err(|e| BridgeError(format!("option `map`: {e}")))?;
+        let width = o.opt_int("width").unwrap_or(map.width as i64);
+        let height = o.opt_int("height").unwrap_or(map.height as i64);
         let map = MapSize::new(width, height)
             .map_err(|e| BridgeError(format!("options `width`/`height`: {e}")))?;
 
         let default_skip = if set == RuleSet::Head { 1 } else { 10 };
-        let frame_skip = int_in(config, "frame_skip", default_skip, 1, 10_000)? as u32;
-        let tick_limit = int_in(config, "tick_limit", 6000, 0, 100_000_000)? as u32;
-        let actions = choice(
-            config,
-            "actions",
-            "dlw13",
-            ActionSet::NAMES,
-            ActionSet::parse,
-        )?;
-        let reward = choice(
-            config,
-            "reward",
-            "terminal",
-            &["terminal", "shaped"],
-            |s| match s {
-                "terminal" => Some(RewardMode::Terminal),
-                "shaped" => Some(RewardMode::Shaped),
-                _ => None,
-            },
-        )?;
-        let cost = choice(
-            config,
-            "cost",
-            "health_lost",
-            &["health_lost", "none"],
-            |s| match s {
-                "health_lost" => Some(CostMode::HealthLost),
-                "none" => Some(CostMode::None),
-                _ => None,
-            },
-        )?;
-        let render_scale = int_in(config, "render_scale", 8, 1, 32)? as usize;
+        let frame_skip = o.opt_int("frame_skip").unwrap_or(default_skip) as u32;
+        let tick_limit = o.int("tick_limit") as u32;
+        let actions = ActionSet::parse(o.str("actions")).unwrap_or(ActionSet::Dlw13);
+        let reward = match o.str("reward") {
+            "shaped" => RewardMode::Shaped,
+            _ => RewardMode::Terminal,
+        };
+        let cost = match o.str("cost") {
+            "none" => CostMode::None,
+            _ => CostMode::HealthLost,
+        };
+        let render_scale = o.int("render_scale") as usize;
         let event_capacity = (8 * frame_skip as usize).clamp(64, 4096);
         Ok(Settings {
             game: GameConfig {
@@ -250,5 +254,81 @@ impl Settings {
             render_scale,
             slots: slots(config)?,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(options: &str) -> Result<Settings, BridgeError> {
+        let c = Config::parse(format!(r#"{{"options": {options}}}"#).as_bytes()).unwrap();
+        Settings::from_config(&c)
+    }
+
+    /// Protects the defaults: 2017 rules on 30x11, 13 actions, 10 ticks per step, 6000 ticks.
+    #[test]
+    fn defaults_are_the_2017_original() {
+        let s = parse("{}").unwrap();
+        assert_eq!(s.game.rules.set, RuleSet::Paper2017);
+        assert_eq!((s.game.map.width, s.game.map.height), (30, 11));
+        assert_eq!((s.actions, s.frame_skip), (ActionSet::Dlw13, 10));
+        assert_eq!((s.game.tick_limit, s.render_scale), (6000, 8));
+        assert_eq!(
+            (s.reward, s.cost),
+            (RewardMode::Terminal, CostMode::HealthLost)
+        );
+        assert_eq!(s.game.rules.compat, Compat::default());
+        assert!(s.game.rules.build_anywhere);
+        assert_eq!(parse(r#"{"rules": "head"}"#).unwrap().frame_skip, 1);
+    }
+
+    /// Protects `compat_2017`: it switches every quirk on; an explicit flag overrides it.
+    #[test]
+    fn an_explicit_compat_flag_overrides_compat_2017() {
+        let s = parse(r#"{"compat_2017": true, "compat_queue_bug": false}"#).unwrap();
+        let mut want = Compat::ALL;
+        want.queue_bug = false;
+        assert_eq!(s.game.rules.compat, want);
+    }
+
+    /// Protects the error contract: a bad value names the option, the value and what is
+    /// allowed.
+    #[test]
+    fn bad_values_name_the_option_the_value_and_what_is_allowed() {
+        for (options, want) in [
+            (
+                r#"{"render_scale": 33}"#,
+                "option `render_scale` = 33: expected integer 1..=32",
+            ),
+            (
+                r#"{"tick_limit": -1}"#,
+                "option `tick_limit` = -1: expected integer 0..=100000000",
+            ),
+            (
+                r#"{"width": 200}"#,
+                "option `width` = 200: expected integer 4..=128",
+            ),
+            (
+                r#"{"actions": "dlw12"}"#,
+                "option `actions` = \"dlw12\": expected choice dlw13 | seed12 | head12",
+            ),
+            (
+                r#"{"build_anywhere": "no"}"#,
+                "option `build_anywhere` = \"no\": expected bool true | false",
+            ),
+            (
+                r#"{"map": "3x11"}"#,
+                "option `map`: map `3x11`: map width 3 is outside 4..=128",
+            ),
+        ] {
+            let e = parse(options).unwrap_err().to_string();
+            assert_eq!(e, want, "for {options}");
+        }
+        let e = parse(r#"{"fog": true}"#).unwrap_err().to_string();
+        assert!(
+            e.starts_with("unknown option `fog` (known: map, width,"),
+            "{e}"
+        );
     }
 }

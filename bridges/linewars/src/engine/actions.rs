@@ -1,4 +1,4 @@
-//! Action sets: how an action index maps to a [`Command`] (games.md 2.1, 2.2 and section 5).
+//! Action sets: how an action index maps to a [`Command`] (docs/games.md 2.1, 2.2 and section 5).
 //!
 //! - `dlw13` (default): the 2017 original's 13 actions, same indices: 0 cursor up, 1 down,
 //!   2 right, 3 left, 4-7 buy unit 0-3, 8-11 build tower 0-3 (tower 3 does not exist: never

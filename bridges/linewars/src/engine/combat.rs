@@ -1,4 +1,4 @@
-//! Towers: reload, targeting, damage, kill bounty, and HEAD's decay (games.md 2.1 and 2.2;
+//! Towers: reload, targeting, damage, kill bounty, and HEAD's decay (docs/games.md 2.1 and 2.2;
 //! `Building.shoot`, `Unit.damage`, `Building.decay`).
 
 use super::events::{EventKind, GameEvent};

@@ -1,4 +1,4 @@
-//! A player's orders and the cursor (games.md 2.1, "Actions"; `Player.do_action`).
+//! A player's orders and the cursor (docs/games.md 2.1, "Actions"; `Player.do_action`).
 //!
 //! Orders are in the player's own frame: `CursorRight` moves toward the enemy, so it is +x for
 //! player 1 and -x for player 2, matching the mirrored observation. The cursor starts on the

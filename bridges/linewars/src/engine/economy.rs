@@ -1,5 +1,5 @@
 //! Gold and what it buys: income, unit purchases and the spawn queue, tower building
-//! (games.md 2.1 and 2.2; `Player.update`, `Player.spawn`, `Player.build`).
+//! (docs/games.md 2.1 and 2.2; `Player.update`, `Player.spawn`, `Player.build`).
 
 use super::combat::Tower;
 use super::events::{EventKind, GameEvent};

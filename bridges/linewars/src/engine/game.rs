@@ -1,4 +1,4 @@
-//! The game state and its tick loop (games.md 2.1; `Game.update`, `Player.update`).
+//! The game state and its tick loop (docs/games.md 2.1; `Game.update`, `Player.update`).
 //!
 //! One tick updates player 1 then player 2. A player's update, in the original's order: income,
 //! one spawn-queue entry, its towers fire at the opponent's units, then its units march (units

@@ -1,5 +1,5 @@
 //! The map: a `W x H` grid whose columns x = 0 and x = W-1 are the two "goal" (spawn)
-//! columns and whose middle column(s) are "mid" (games.md 2.1; `Game.setup_environment`).
+//! columns and whose middle column(s) are "mid" (docs/games.md 2.1; `Game.setup_environment`).
 //!
 //! The original has no other terrain, so a map is just its size. Sizes come from a name
 //! (`"30x11"`), any `"<W>x<H>"` string, or a small JSON map file `{"width": W, "height": H}`.
@@ -7,7 +7,7 @@
 use std::fmt;
 
 /// Named sizes: the 2017 original's 30x11, the Nov 2017 config's 24x24, 11x11 (the smallest
-/// gym id), and the seed paper's 12x11, 22x22, 40x30 and 64x64 (games.md section 5).
+/// gym id), and the seed paper's 12x11, 22x22, 40x30 and 64x64 (docs/games.md section 5).
 pub const NAMED_MAPS: &[(&str, u16, u16)] = &[
     ("30x11", 30, 11),
     ("24x24", 24, 24),

@@ -1,5 +1,5 @@
 //! The rule sets as data: unit and tower tables, economy constants and the compatibility
-//! switches that bring back the 2017 original's bugs (games.md sections 2.1 and 2.2).
+//! switches that bring back the 2017 original's bugs (docs/games.md sections 2.1 and 2.2).
 //!
 //! Every timer here is an integer number of ticks. The original keeps float counters that start
 //! at `tps / speed`, lose 1 per tick and trigger at `<= 0`; that triggers after exactly
@@ -11,9 +11,9 @@ pub const TICKS_PER_SECOND: u32 = 10;
 /// Which version of the game's rules to play.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RuleSet {
-    /// The paper-era original, `deep-line-wars@5f3a679` (games.md 2.1).
+    /// The paper-era original, `deep-line-wars@5f3a679` (docs/games.md 2.1).
     Paper2017,
-    /// The later rules of `deep-line-wars@3277cc2` (games.md 2.2).
+    /// The later rules of `deep-line-wars@3277cc2` (docs/games.md 2.2).
     Head,
 }
 
@@ -57,7 +57,7 @@ pub struct TowerType {
     /// `ceil(tps / attack_speed)`: 4, 3 and 2 ticks in 2017; 0 (every tick) in HEAD.
     pub reload_period: i32,
     pub cost: i64,
-    /// Player level needed; only the expert's shop respects it (games.md 2.1).
+    /// Player level needed; only the expert's shop respects it (docs/games.md 2.1).
     pub level: u8,
     /// Hit points in hundredths, so that HEAD's 0.01 %-per-tick decay stays an integer.
     pub hp_centi: i32,
@@ -299,7 +299,7 @@ impl Rules {
         }
     }
 
-    /// Damage of one shot with raw roll `roll` against `armor` (games.md 2.1).
+    /// Damage of one shot with raw roll `roll` against `armor` (docs/games.md 2.1).
     #[inline]
     pub fn damage(&self, roll: i32, armor: i32, pen: i32) -> i32 {
         if self.compat.armor_bug {

@@ -1,5 +1,5 @@
 //! Ground units: they march one column toward the enemy every `move_period` ticks, never
-//! collide, and cost the opponent 1 health when they reach its spawn column (games.md 2.1;
+//! collide, and cost the opponent 1 health when they reach its spawn column (docs/games.md 2.1;
 //! `Unit.move`, the unit loop of `Player.update`).
 
 use super::events::{EventKind, GameEvent};

@@ -2,14 +2,19 @@
 //! server. Native mode steps `GameState` one cycle per step (with `skip_busy`, on to the next
 //! cycle in which a host unit can be ordered); serve mode (option `serve`)
 //! plays one game at a time inside the real engine (`served.rs`).
+//!
+//! A host slot with a stand-in bot (`stand_ins`) whose action row starts with
+//! `ACTION_DELEGATE` is played by that bot for the whole step, as the bot would play the slot.
+//! Every step reports, in `taken`, the GridNet row of what each bot played
+//! ([`observation::encode`]); the `external` slot (the Java engine) stays unknown.
 
 mod native;
 mod served;
 
 use bot_host_sdk::rng::mix_seed;
 use bot_host_sdk::{
-    ActionLayout, ActionSpec, Bridge, BridgeError, Config, Describe, Driver, Dtype, EnvOut,
-    EnvSpec, Planes, PlanesSpec, PlayerSlot, VectorSpec,
+    ACTION_DELEGATE, ActionLayout, ActionSpec, Bridge, BridgeError, Config, Describe, Driver,
+    Dtype, EnvOut, EnvSpec, Planes, PlanesSpec, PlayerSlot, VectorSpec,
 };
 
 use crate::actions::PlayerAction;
@@ -30,6 +35,8 @@ struct Env {
     gs: GameState,
     bots: [Option<Bot>; 2],
     orders: [PlayerAction; 2],
+    /// Per slot: a host slot that delegated this step to its stand-in bot (in `bots`).
+    delegated: [bool; 2],
     done: bool,
     trace: Option<std::io::BufWriter<std::fs::File>>,
     line: String,
@@ -142,13 +149,14 @@ impl Bridge for MicroRts {
             bots: BOT_NAMES.iter().map(|s| (*s).to_owned()).collect(),
             best: BEST.into(),
             maps: describe_maps(),
-            options: crate::options::describe(),
+            options: bot_host_sdk::options::describe(crate::options::OPTIONS),
         }
     }
 
     fn create(config: &Config, num_envs: usize) -> Result<Self, BridgeError> {
         let opts = Options::parse(config)?;
-        let map = Map::load(&opts.map, &opts.utt).map_err(BridgeError)?;
+        let map = Map::load(&opts.map, &opts.utt)
+            .map_err(|e| BridgeError(format!("option `map`: {e}")))?;
         let drivers = config.players.clone().unwrap_or_else(|| {
             if opts.serve.is_some() {
                 vec![Driver::Host, Driver::External]
@@ -193,9 +201,13 @@ impl Bridge for MicroRts {
         let cells = (map.width * map.height) as usize;
         let mut envs = Vec::with_capacity(num_envs);
         for i in 0..num_envs {
-            let bots = [0, 1].map(|s| match &drivers[s] {
-                Driver::Bridge(n) => BotKind::from_name(n).map(|k| Bot::new(k, cells)),
-                _ => None,
+            // A bot for every bridge slot and every host slot with a stand-in (only those, so a
+            // line-up without stand-ins draws the same streams as ever).
+            let bots = [0, 1].map(|s| {
+                config
+                    .bot_of(&drivers, s)
+                    .and_then(BotKind::from_name)
+                    .map(|k| Bot::new(k, cells))
             });
             let trace = match (&opts.trace, &opts.serve) {
                 (Some(t), None) => {
@@ -217,6 +229,7 @@ impl Bridge for MicroRts {
                     PlayerAction::with_capacity(cells),
                     PlayerAction::with_capacity(cells),
                 ],
+                delegated: [false; 2],
                 done: true,
                 trace,
                 line: String::with_capacity(64 * cells),
@@ -314,12 +327,14 @@ impl Bridge for MicroRts {
                 return Err(BridgeError("serve: the I/O thread stopped".into()));
             }
             self.envs[env].done = false;
+            self.envs[env].delegated = [false; 2];
             self.observe(env, out);
             return Ok(());
         }
         let e = &mut self.envs[env];
         e.gs.reset_to(&self.map);
         e.done = false;
+        e.delegated = [false; 2];
         Self::write_trace(e);
         self.observe(env, out);
         Ok(())
@@ -331,13 +346,16 @@ impl Bridge for MicroRts {
         actions: &[i32],
         out: &mut EnvOut<'_>,
     ) -> Result<(), BridgeError> {
-        if self.envs[env].done {
-            return Err(BridgeError(format!(
-                "env {env}: episode is over; reset it first"
-            )));
+        let per_row = self.spec.action.len();
+        let mut delegated = [false; 2];
+        for (row, &slot) in self.host_slots.iter().enumerate() {
+            // The SDK lets only a slot with a stand-in (a bot in `bots`) delegate.
+            delegated[slot] = actions[row * per_row] == ACTION_DELEGATE;
         }
+        self.envs[env].delegated = delegated;
         if self.server.is_some() {
             self.decide(env, actions);
+            self.report_taken(env, out);
             let e = &mut self.envs[env];
             let mut reply = String::with_capacity(64 * e.orders[0].orders.len() + 2);
             crate::json::write_reply(&e.gs.utt, &e.orders[0], &mut reply);

@@ -21,7 +21,8 @@ impl MicroRts {
         }
     }
 
-    /// Orders of every non-external slot for this cycle, into `env.orders`.
+    /// Orders of every non-external slot for this cycle, into `env.orders`: a host slot's
+    /// decoded row, or its stand-in bot's orders when it delegated; a bot slot's bot's orders.
     pub(super) fn decide(&mut self, e: usize, actions: &[i32]) {
         let per_row = self.spec.action.len();
         let mut row = 0;
@@ -29,6 +30,12 @@ impl MicroRts {
             let player = self.player_of(&self.envs[e], slot);
             let env = &mut self.envs[e];
             match &self.drivers[slot] {
+                Driver::Host if env.delegated[slot] => {
+                    row += 1;
+                    if let Some(bot) = env.bots[slot].as_mut() {
+                        bot.act(&env.gs, player, &mut env.orders[slot]);
+                    }
+                }
                 Driver::Host => {
                     let a = &actions[row * per_row..(row + 1) * per_row];
                     row += 1;
@@ -54,16 +61,40 @@ impl MicroRts {
     /// more cycles with host orders of NONE (the bots still decide) until a host unit can be
     /// given something else or the game ends. Events and costs add up over the cycles. A
     /// line-up without host slots (bots only) keeps one cycle per step.
+    ///
+    /// A delegating host slot's stand-in plays every cycle of the step, as in its own slot;
+    /// `taken` reports the orders of the step's first cycle, the one the host's row is for.
     pub(super) fn native_step(&mut self, e: usize, actions: &[i32], out: &mut EnvOut<'_>) {
-        self.native_cycle(e, actions, out);
+        self.native_cycle(e, actions, out, true);
         if !self.opts.skip_busy || self.host_slots.is_empty() {
             return;
         }
         let none = std::mem::take(&mut self.none_actions);
         while !self.envs[e].done && !self.host_has_choice(e) {
-            self.native_cycle(e, &none, out);
+            self.native_cycle(e, &none, out, false);
         }
         self.none_actions = none;
+    }
+
+    /// Write into `taken` the GridNet row of the orders `decide` gave every slot played by a
+    /// bot (a bot slot, or a host slot that delegated). A served game whose map size differs
+    /// from the spec's has no host encoding on the spec's grid: its row says NONE everywhere,
+    /// as a host agent's row is ignored there.
+    pub(super) fn report_taken(&self, e: usize, out: &mut EnvOut<'_>) {
+        let env = &self.envs[e];
+        let fits = env.gs.width as usize * env.gs.height as usize == self.spec.action.cells;
+        for slot in 0..self.drivers.len() {
+            let by_bot = matches!(self.drivers[slot], Driver::Bridge(_)) || env.delegated[slot];
+            if !by_bot {
+                continue;
+            }
+            let row = out.taken(slot);
+            if fits {
+                observation::encode(&env.gs, &env.orders[slot], row);
+            } else {
+                row.fill(0);
+            }
+        }
     }
 
     /// Whether a host slot's mask allows some cell more than NONE now.
@@ -79,8 +110,13 @@ impl MicroRts {
         choice
     }
 
-    fn native_cycle(&mut self, e: usize, actions: &[i32], out: &mut EnvOut<'_>) {
+    /// One engine cycle with the orders of `decide`, its events, costs and rewards.
+    /// `report`: write what the bots decided into `taken` (the step's first cycle).
+    fn native_cycle(&mut self, e: usize, actions: &[i32], out: &mut EnvOut<'_>, report: bool) {
         self.decide(e, actions);
+        if report {
+            self.report_taken(e, out);
+        }
         let slots = &self.host_slots;
         let cost_kind = self.opts.cost;
         let max_cycles = self.opts.max_cycles;

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::sync::OnceLock;
 
-/// Pinned versions of the test server's Python packages (specs/sc2.md §4).
+/// Pinned versions of the test server's Python packages (docs/sc2.md §4).
 const PACKAGES: &[&str] = &[
     "s2clientprotocol==5.0.17.98310.0",
     "websockets==15.0.1",
