@@ -9,7 +9,8 @@
 
 use std::time::{Duration, Instant};
 
-use bot_host_learners::{Algo, NoHooks, TrainConfig, load_agent, train};
+use bot_host_learners::ppo::PPO;
+use bot_host_learners::{ALGORITHMS, Algorithm, NoHooks, TrainConfig, load_agent, train};
 use bot_host_policy::{DirectVecEnv, VecEnv};
 use criterion::{Criterion, Throughput};
 use linewars::LineWars;
@@ -25,15 +26,15 @@ fn envs(map: &str, workers: usize, n: usize) -> Vec<Box<dyn VecEnv + Send>> {
         .collect()
 }
 
-fn bench_hyper(algo: Algo) -> serde_json::Map<String, serde_json::Value> {
-    let v = match algo {
-        Algo::Dqn | Algo::Rainbow => json!({"learning_starts": 256}),
+fn bench_hyper(algo: &dyn Algorithm) -> serde_json::Map<String, serde_json::Value> {
+    let v = match algo.name() {
+        "dqn" | "rainbow" => json!({"learning_starts": 256}),
         _ => json!({}),
     };
     v.as_object().cloned().unwrap_or_default()
 }
 
-fn run(algo: Algo, steps: u64) -> Duration {
+fn run(algo: &dyn Algorithm, steps: u64) -> Duration {
     let dir = std::env::temp_dir().join(format!("bh-bench-{algo}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let cfg = TrainConfig {
@@ -74,7 +75,7 @@ fn main() {
     };
     let mut small = cfg.clone();
     small.hyper.insert("num_steps".into(), json!(16));
-    train(Algo::Ppo, envs("16x16", 1, 16), &small, &dir, &mut NoHooks).unwrap();
+    train(&PPO, envs("16x16", 1, 16), &small, &dir, &mut NoHooks).unwrap();
     let mut env =
         DirectVecEnv::<LineWars>::new(&["host", "expert"], json!({"map": "16x16"}), 1).unwrap();
     env.reset(1).unwrap();
@@ -107,7 +108,7 @@ fn main() {
     });
     let mut g = c.benchmark_group("train");
     g.sample_size(10).measurement_time(Duration::from_secs(20));
-    for algo in Algo::ALL {
+    for algo in ALGORITHMS {
         let steps = 2048;
         g.throughput(Throughput::Elements(steps));
         g.bench_function(algo.name(), |b| {

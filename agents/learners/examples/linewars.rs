@@ -23,7 +23,8 @@ use std::time::Instant;
 
 use bot_host_learners::eval::evaluate_slots;
 use bot_host_learners::{
-    AgentOptions, Algo, Progress, TrainConfig, TrainHooks, Versus, evaluate, load_agent_with, train,
+    ALGORITHMS, AgentOptions, Algorithm, Progress, TrainConfig, TrainHooks, Versus, evaluate,
+    load_agent_with, train,
 };
 use bot_host_policy::{Agent, DirectVecEnv, Random, VecEnv};
 use linewars::LineWars;
@@ -34,8 +35,8 @@ use serde_json::{Value, json};
 /// single +1/-1 when it ends, after about 200-450 steps, and the runs here are 5e4-2.5e5 env
 /// steps on a shared CPU, while the defaults are tuned for Atari runs of 1e7 (CleanRL's
 /// `dqn_atari.py`) or 5e7 (Rainbow) steps with dense clipped rewards.
-fn preset(algo: Algo) -> serde_json::Map<String, Value> {
-    let v = match algo {
+fn preset(algo: &dyn Algorithm) -> serde_json::Map<String, Value> {
+    let v = match algo.name() {
         // CleanRL's small-task DQN settings (`dqn.py`: lr 2.5e-4, batch 128, buffer 1e4,
         // one update per 10 steps, 1e4 warm-up steps, final epsilon 0.05) in place of
         // `dqn_atari.py`'s, whose 8e4-step warm-up and 1e6-step exploration a 1e5-step run
@@ -55,7 +56,7 @@ fn preset(algo: Algo) -> serde_json::Map<String, Value> {
         // 1000 env steps and 30% exploration, two 6e4-step seeds beat random 334/400 and
         // 323/400 (random vs random: 230/400); the same settings at frame_skip 10 won 199/400.
         // The README's "Training" section has the command.
-        Algo::Dqn => json!({
+        "dqn" => json!({
             "learning_rate": 2.5e-4,
             "batch_size": 128,
             "buffer_size": 10_000,
@@ -75,7 +76,7 @@ fn preset(algo: Algo) -> serde_json::Map<String, Value> {
         // barely moves the network in 1e4 updates. Still seed-sensitive: of two 5e4-step runs
         // on 12x11 against random, seed 1 ends at 76% wins, seed 2 at 0% (it only moves the
         // cursor, DQN's hoarding failure taken to its end).
-        Algo::Rainbow => json!({
+        "rainbow" => json!({
             "v_min": -1.0,
             "v_max": 1.0,
             "learning_rate": 2.5e-4,
@@ -211,12 +212,8 @@ fn main() {
     let map: String = a.get("map", "12x11".to_owned());
     match a.positional.first().map(String::as_str) {
         Some("train") => {
-            let algo: Algo = a
-                .positional
-                .get(1)
-                .expect("train ALGO")
-                .parse()
-                .unwrap_or_else(|e| panic!("{e}"));
+            let name = a.positional.get(1).expect("train ALGO");
+            let algo = bot_host_learners::find(&ALGORITHMS, name).unwrap_or_else(|e| panic!("{e}"));
             let mut hyper = if a.flags.contains_key("paper") {
                 serde_json::Map::new()
             } else {

@@ -5,20 +5,26 @@
 //! RMSprop (alpha 0.99, eps 1e-5), a linearly annealed learning rate and gradient-norm
 //! clipping. Actions follow the masked categorical policy.
 
-use bot_host_nn::checkpoint::{Checkpoint, var_tensors};
 use bot_host_nn::dist::MaskedCategorical;
-use bot_host_nn::{ActorCritic, NetConfig, Optimizer, returns};
-use bot_host_policy::VecEnv;
-use bot_host_sdk::EnvSpec;
+use bot_host_nn::{ActorCritic, NetConfig, Optimizer};
 use serde::{Deserialize, Serialize};
-use serde_json::{Map, Value};
-use tch::{Device, Kind, Tensor, nn};
+use tch::{Kind, Tensor};
 
+use crate::LearnError;
+use crate::algorithm::{ModelFree, Play, Setup};
 use crate::envs::Workers;
-use crate::hyper::{check, merge};
-use crate::onpolicy::{collect, explained_variance};
-use crate::run::{Ctx, Learner};
-use crate::{Algo, LearnError};
+use crate::hyper::Hyper;
+use crate::nets::{Learn, Nets, plumbing};
+use crate::onpolicy::{actor_critic, collect_with_gae, explained_variance};
+use crate::run::Ctx;
+
+/// A2C in the registry; its agent samples from its policy.
+pub static A2C: ModelFree = ModelFree {
+    name: "a2c",
+    defaults: A2cHyper::defaults,
+    build: |s| Ok(Box::new(A2c::new(s)?)),
+    play: Play::Policy,
+};
 
 /// Defaults: OpenAI baselines `a2c.learn` (Mnih et al.'s Atari settings, synchronous).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -65,76 +71,58 @@ impl Default for A2cHyper {
     }
 }
 
-/// The policy network for a spec (also what `load_agent` rebuilds).
-pub(crate) fn network(
-    vs: &nn::VarStore,
-    spec: &EnvSpec,
-    net: &NetConfig,
-) -> Result<ActorCritic, LearnError> {
-    Ok(ActorCritic::new(&(vs.root() / "model"), spec, net)?)
+impl Hyper for A2cHyper {
+    const ALGORITHM: &'static str = "a2c";
+
+    fn checks(&self) -> Vec<(bool, &'static str)> {
+        vec![
+            (self.num_steps > 0, "num_steps must be at least 1"),
+            ((0.0..=1.0).contains(&self.gamma), "gamma must be in [0, 1]"),
+        ]
+    }
 }
 
-pub(crate) struct A2c {
+struct A2c {
     h: A2cHyper,
-    vs: nn::VarStore,
+    nets: Nets,
     model: ActorCritic,
-    opt: Optimizer,
     workers: Workers,
     diag: [f64; 5],
 }
 
 impl A2c {
-    pub(crate) fn new(
-        envs: Vec<Box<dyn VecEnv + Send>>,
-        spec: &EnvSpec,
-        overrides: &Map<String, Value>,
-        seed: u64,
-        device: Device,
-    ) -> Result<A2c, LearnError> {
-        let h: A2cHyper = merge(Algo::A2c, &A2cHyper::default(), overrides)?;
-        check(Algo::A2c, h.num_steps > 0, "num_steps must be at least 1")?;
-        check(
-            Algo::A2c,
-            (0.0..=1.0).contains(&h.gamma),
-            "gamma must be in [0, 1]",
-        )?;
-        let vs = nn::VarStore::new(device);
-        let model = network(&vs, spec, &h.net)?;
+    fn new(s: Setup<'_>) -> Result<A2c, LearnError> {
+        let h = A2cHyper::from_overrides(s.hyper)?;
+        let (vs, model) = actor_critic(s.spec, &h.net, s.device)?;
         let opt = Optimizer::rmsprop(&vs, h.learning_rate, h.rms_alpha, h.rms_eps);
-        let workers = Workers::start(envs, spec, seed)?;
         Ok(A2c {
-            h,
-            vs,
+            nets: Nets::new(vs, None, opt)?,
             model,
-            opt,
-            workers,
+            workers: Workers::start(s.envs, s.spec, s.seed)?,
+            h,
             diag: [f64::NAN; 5],
         })
     }
 }
 
-impl Learner for A2c {
+impl Learn for A2c {
+    type Hyper = A2cHyper;
+    const DIAGNOSTICS: &'static [&'static str] = &[
+        "policy_loss",
+        "value_loss",
+        "entropy",
+        "explained_variance",
+        "learning_rate",
+    ];
+    plumbing!(policy: model);
+
     fn iterate(&mut self, ctx: &mut Ctx) -> Result<(), LearnError> {
         let h = &self.h;
-        if h.anneal_lr {
-            self.opt.lr = ctx.remaining() * h.learning_rate;
-        }
+        self.nets
+            .anneal(h.anneal_lr, h.learning_rate, ctx.remaining());
         // Rollout and n-step returns.
-        let ro = collect(
-            &self.model,
-            &mut self.workers,
-            h.num_steps,
-            h.gamma as f32,
-            ctx,
-        )?;
-        let (adv, ret) = returns::gae(
-            &ro.rewards,
-            &ro.values,
-            &ro.dones,
-            &ro.last_values,
-            h.gamma as f32,
-            h.gae_lambda as f32,
-        );
+        let (steps, gae) = (h.num_steps, (h.gamma, h.gae_lambda));
+        let (ro, adv, ret) = collect_with_gae(&self.model, &mut self.workers, steps, gae, ctx)?;
         let dev = ctx.device;
         let (obs, actions) = ro.flat();
         let mut adv_t = Tensor::from_slice(&adv).to_device(dev);
@@ -151,7 +139,7 @@ impl Learner for A2c {
         let pg_loss = -(adv_t * &logp).mean(Kind::Float);
         let v_loss = (&ret_t - &v).square().mean(Kind::Float);
         let loss = &pg_loss - h.ent_coef * &entropy + h.vf_coef * &v_loss;
-        self.opt.backward_step(&loss, Some(h.max_grad_norm));
+        self.nets.opt.backward_step(&loss, Some(h.max_grad_norm));
         ctx.updates += 1;
         let f = |t: &Tensor| f64::try_from(t).unwrap_or(f64::NAN);
         self.diag = [
@@ -159,46 +147,8 @@ impl Learner for A2c {
             f(&v_loss),
             f(&entropy),
             explained_variance(&ro.values, &ret),
-            self.opt.lr,
+            self.nets.opt.lr,
         ];
         Ok(())
-    }
-
-    fn state(&self) -> Vec<(String, Tensor)> {
-        let mut s = var_tensors(&self.vs, "");
-        s.extend(self.opt.state("optim."));
-        s
-    }
-
-    fn restore(&mut self, ckpt: &Checkpoint) -> Result<(), LearnError> {
-        ckpt.load_vars(&self.vs, "")?;
-        self.opt.load_state("optim.", &ckpt.tensors)?;
-        Ok(())
-    }
-
-    fn diagnostics(&self) -> Vec<(&'static str, f64)> {
-        let names = [
-            "policy_loss",
-            "value_loss",
-            "entropy",
-            "explained_variance",
-            "learning_rate",
-        ];
-        names.into_iter().zip(self.diag).collect()
-    }
-
-    fn hyper(&self) -> Value {
-        serde_json::to_value(&self.h).unwrap_or(Value::Null)
-    }
-
-    #[cfg(test)]
-    fn greedy(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<i32> {
-        let scores = crate::agent::policy_probs(&self.model, &rows.to_tensors(device));
-        crate::agent::greedy(&scores, rows, &self.model.space)
-    }
-
-    #[cfg(test)]
-    fn value(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<f32> {
-        crate::onpolicy::state_values(&self.model, rows, device)
     }
 }

@@ -21,9 +21,10 @@ use bot_host_policy::{Agent, Batch};
 use bot_host_sdk::{EnvSpec, Rng, rng::mix_seed};
 use tch::{Device, Kind, Tensor, nn};
 
+use crate::LearnError;
+use crate::algorithm::{ALGORITHMS, ModelFree, Play, load_agent_from};
 use crate::onpolicy::to_host;
 use crate::run::checkpoints;
-use crate::{Algo, LearnError, a2c, dqn, impala, ppo, rainbow};
 
 /// How a loaded agent acts.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -67,7 +68,8 @@ pub fn resolve_checkpoint(path: &Path) -> Result<PathBuf, LearnError> {
     })
 }
 
-/// Load the agent of a checkpoint file or training folder for `spec`, on `device`.
+/// Load the agent of a checkpoint file or training folder for `spec`, on `device`, by the
+/// algorithm (of [`ALGORITHMS`]) its metadata names.
 pub fn load_agent(
     path: &Path,
     spec: &EnvSpec,
@@ -82,7 +84,7 @@ pub fn load_agent_with(
     device: Device,
     opts: AgentOptions,
 ) -> Result<Box<dyn Agent>, LearnError> {
-    Ok(Box::new(LearnedAgent::load(path, spec, device, opts)?))
+    Ok(load_agent_from(&ALGORITHMS, path, spec, device, opts)?)
 }
 
 /// An agent acting from a checkpoint.
@@ -118,48 +120,36 @@ pub fn ensure_trained_for(
 }
 
 impl LearnedAgent {
-    pub fn load(
-        path: &Path,
+    /// The agent of `algo` playing from `ckpt` (read from `file`).
+    pub(crate) fn from_checkpoint(
+        algo: &ModelFree,
+        file: &Path,
+        ckpt: &Checkpoint,
         spec: &EnvSpec,
         device: Device,
         opts: AgentOptions,
     ) -> Result<LearnedAgent, LearnError> {
-        let file = resolve_checkpoint(path)?;
-        let ckpt = Checkpoint::load(&file)?;
-        let algo: Algo = ckpt.meta.algorithm.parse().map_err(|_| {
-            LearnError::run(
-                &file,
-                format!(
-                    "unknown algorithm `{}` in its metadata",
-                    ckpt.meta.algorithm
-                ),
-            )
-        })?;
-        ensure_trained_for(&ckpt, &file, spec)?;
+        ensure_trained_for(ckpt, file, spec)?;
         let vs = nn::VarStore::new(device);
         let hyper = &ckpt.meta.hyper;
-        let policy = match algo {
-            Algo::Ppo => {
-                Policy::ActorCritic(Box::new(ppo::network(&vs, spec, &net_of(&file, hyper)?)?))
+        let (policy, epsilon) = match &algo.play {
+            Play::Policy => {
+                let net = net_of(file, hyper)?;
+                let model = ActorCritic::new(&(vs.root() / "model"), spec, &net)?;
+                (Policy::ActorCritic(Box::new(model)), 0.0)
             }
-            Algo::A2c => {
-                Policy::ActorCritic(Box::new(a2c::network(&vs, spec, &net_of(&file, hyper)?)?))
-            }
-            Algo::Impala => Policy::ActorCritic(Box::new(impala::network(
-                &vs,
-                spec,
-                &net_of(&file, hyper)?,
-            )?)),
-            Algo::Dqn => Policy::Q(Box::new(dqn::network(&vs, spec, hyper)?), None),
-            Algo::Rainbow => {
-                let (mut q, support) = rainbow::network(&vs, spec, hyper)?;
+            Play::Q { network, epsilon } => {
+                let (mut q, support) = network(&vs, spec, hyper)?;
                 q.set_noise(false);
-                Policy::Q(Box::new(q), Some(support))
+                (
+                    Policy::Q(Box::new(q), support),
+                    opts.epsilon.unwrap_or(*epsilon),
+                )
             }
         };
         ckpt.load_vars(&vs, "")?;
         Ok(LearnedAgent {
-            name: format!("{algo}:{}", file.display()),
+            name: format!("{}:{}", algo.name, file.display()),
             policy,
             _vs: vs,
             device,
@@ -168,11 +158,7 @@ impl LearnedAgent {
             obs: ObsRows::new(ObsDims::new(spec)),
             rngs: Vec::new(),
             greedy: opts.greedy,
-            epsilon: match algo {
-                Algo::Dqn => opts.epsilon.unwrap_or(0.05),
-                Algo::Rainbow => opts.epsilon.unwrap_or(0.001),
-                _ => 0.0,
-            },
+            epsilon,
         })
     }
 
@@ -201,6 +187,45 @@ pub(crate) fn q_values(q: &QNetwork, support: Option<&Tensor>, obs: &Obs) -> Vec
         None => out.squeeze_dim(-1),
     };
     to_host(&values)
+}
+
+/// A learner's network as this crate's tests probe it.
+#[cfg(test)]
+#[derive(Debug)]
+pub enum Net<'a> {
+    Policy(&'a ActorCritic),
+    /// With its C51 support, if any; noise is off while probed.
+    Q(&'a mut QNetwork, Option<&'a Tensor>),
+}
+
+#[cfg(test)]
+impl Net<'_> {
+    fn scores(&mut self, rows: &ObsRows, device: Device) -> (Vec<f32>, ActionSpace) {
+        let obs = rows.to_tensors(device);
+        match self {
+            Net::Policy(m) => (policy_probs(m, &obs), m.space.clone()),
+            Net::Q(q, support) => {
+                q.set_noise(false);
+                let s = q_values(q, *support, &obs);
+                q.set_noise(true);
+                (s, q.space.clone())
+            }
+        }
+    }
+
+    /// Its greedy actions for `rows`.
+    pub fn greedy(mut self, rows: &ObsRows, device: Device) -> Vec<i32> {
+        let (scores, space) = self.scores(rows, device);
+        greedy(&scores, rows, &space)
+    }
+
+    /// Its value of each of `rows` (Q networks: the highest Q of the row).
+    pub fn value(mut self, rows: &ObsRows, device: Device) -> Vec<f32> {
+        match self {
+            Net::Policy(m) => crate::onpolicy::state_values(m, rows, device),
+            Net::Q(..) => row_max(&self.scores(rows, device).0, rows.rows),
+        }
+    }
 }
 
 /// The legal value of highest score of every branch of every row.

@@ -8,22 +8,33 @@
 //! branches share the mean target (action branching, Tavakoli et al. 2018); with one component
 //! this is plain DQN.
 
-use bot_host_nn::checkpoint::{Checkpoint, var_tensors};
-use bot_host_nn::dist::{argmax_row, branch_argmax, branch_offsets};
-use bot_host_nn::{ActionSpace, NetConfig, Optimizer, QConfig, QNetwork, target};
-use bot_host_policy::VecEnv;
-use bot_host_policy::random::sample_legal;
+use bot_host_nn::checkpoint::Checkpoint;
+use bot_host_nn::dist::{branch_argmax, branch_offsets};
+use bot_host_nn::{ActionSpace, NetConfig, QConfig, QNetwork};
 use bot_host_sdk::EnvSpec;
 use serde::{Deserialize, Serialize};
-use serde_json::{Map, Value};
-use tch::{Device, Kind, Reduction, Tensor, nn};
+use serde_json::Value;
+use tch::{Kind, Reduction, Tensor, nn};
 
+use crate::LearnError;
+use crate::algorithm::{ModelFree, Play, Setup};
 use crate::envs::Workers;
-use crate::hyper::{check, merge};
-use crate::offpolicy::{Experience, Minibatch, linear, steps_due};
+use crate::hyper::Hyper;
+use crate::nets::{Learn, Nets, plumbing};
+use crate::offpolicy::{Experience, Minibatch, Schedule, act_on_q, linear, q_networks};
 use crate::onpolicy::to_host;
-use crate::run::{Ctx, Learner};
-use crate::{Algo, LearnError};
+use crate::run::Ctx;
+
+/// DQN in the registry; its agent plays epsilon-greedy with the paper's evaluation 0.05.
+pub static DQN: ModelFree = ModelFree {
+    name: "dqn",
+    defaults: DqnHyper::defaults,
+    build: |s| Ok(Box::new(Dqn::new(s)?)),
+    play: Play::Q {
+        network,
+        epsilon: 0.05,
+    },
+};
 
 /// Defaults: CleanRL `dqn_atari.py`, except `buffer_size` (1e6 there; observations here are
 /// stored whole, without frame-stack sharing, so 1e5 keeps memory in bounds).
@@ -81,24 +92,22 @@ impl Default for DqnHyper {
     }
 }
 
-fn hyper(o: &Map<String, Value>) -> Result<DqnHyper, LearnError> {
-    let h: DqnHyper = merge(Algo::Dqn, &DqnHyper::default(), o)?;
-    check(
-        Algo::Dqn,
-        h.batch_size > 0 && h.buffer_size > 0,
-        "batch_size and buffer_size must be at least 1",
-    )?;
-    check(
-        Algo::Dqn,
-        h.train_frequency > 0.0,
-        "train_frequency must be positive",
-    )?;
-    check(
-        Algo::Dqn,
-        (0.0..=1.0).contains(&h.tau),
-        "tau must be in [0, 1]",
-    )?;
-    Ok(h)
+impl Hyper for DqnHyper {
+    const ALGORITHM: &'static str = "dqn";
+
+    fn checks(&self) -> Vec<(bool, &'static str)> {
+        vec![
+            (
+                self.batch_size > 0 && self.buffer_size > 0,
+                "batch_size and buffer_size must be at least 1",
+            ),
+            (
+                self.train_frequency > 0.0,
+                "train_frequency must be positive",
+            ),
+            ((0.0..=1.0).contains(&self.tau), "tau must be in [0, 1]"),
+        ]
+    }
 }
 
 /// The TD target of a minibatch, `[B]`: `r + discount * Q_target(s', a*)`, where `a*` is, per
@@ -129,63 +138,44 @@ const Q: QConfig = QConfig {
 };
 
 /// The Q network for a spec from stored hyperparameters (what `load_agent` rebuilds).
-pub(crate) fn network(
+fn network(
     vs: &nn::VarStore,
     spec: &EnvSpec,
     stored: &Value,
-) -> Result<QNetwork, LearnError> {
-    let o = stored.as_object().cloned().unwrap_or_default();
-    Ok(QNetwork::new(
-        &(vs.root() / "model"),
-        spec,
-        &hyper(&o)?.net,
-        Q,
-    )?)
+) -> Result<(QNetwork, Option<Tensor>), LearnError> {
+    let h = DqnHyper::from_overrides(&stored.as_object().cloned().unwrap_or_default())?;
+    Ok((
+        QNetwork::new(&(vs.root() / "model"), spec, &h.net, Q)?,
+        None,
+    ))
 }
 
-pub(crate) struct Dqn {
+struct Dqn {
     h: DqnHyper,
-    vs: nn::VarStore,
+    nets: Nets,
     q: QNetwork,
-    target_vs: nn::VarStore,
     target: QNetwork,
-    opt: Optimizer,
     workers: Workers,
     exp: Experience,
-    due: f64,
-    last_target: u64,
     diag: [f64; 3],
 }
 
 impl Dqn {
-    pub(crate) fn new(
-        envs: Vec<Box<dyn VecEnv + Send>>,
-        spec: &EnvSpec,
-        overrides: &Map<String, Value>,
-        seed: u64,
-        device: Device,
-    ) -> Result<Dqn, LearnError> {
-        let h = hyper(overrides)?;
-        let vs = nn::VarStore::new(device);
-        let q = QNetwork::new(&(vs.root() / "model"), spec, &h.net, Q)?;
-        let mut target_vs = nn::VarStore::new(device);
-        let target_net = QNetwork::new(&(target_vs.root() / "model"), spec, &h.net, Q)?;
-        target::update(&target_vs, &vs, 1.0)?;
-        target_vs.freeze();
-        let opt = Optimizer::adam(&vs, h.learning_rate, h.adam_eps);
-        let workers = Workers::start(envs, spec, seed)?;
-        let exp = Experience::new(spec, workers.rows, h.buffer_size, None, 1, h.gamma as f32);
+    fn new(s: Setup<'_>) -> Result<Dqn, LearnError> {
+        let h = DqnHyper::from_overrides(s.hyper)?;
+        let (nets, q, target) =
+            q_networks(s.spec, &h.net, Q, (h.learning_rate, h.adam_eps), s.device)?;
+        let workers = Workers::start(s.envs, s.spec, s.seed)?;
+        let schedule = Schedule::new(h.learning_starts, h.buffer_size, h.batch_size);
+        let (rows, gamma) = (workers.rows, h.gamma as f32);
+        let exp = Experience::new(s.spec, rows, h.buffer_size, None, 1, gamma, schedule);
         Ok(Dqn {
             h,
-            vs,
+            nets,
             q,
-            target_vs,
-            target: target_net,
-            opt,
+            target,
             workers,
             exp,
-            due: 0.0,
-            last_target: 0,
             diag: [f64::NAN; 3],
         })
     }
@@ -217,14 +207,18 @@ impl Dqn {
             .gather(1, &idx, false);
         let td_target = td_target.unsqueeze(1).expand_as(&q_taken);
         let loss = q_taken.smooth_l1_loss(&td_target, Reduction::Mean, 1.0);
-        self.opt.backward_step(&loss, h.max_grad_norm);
+        self.nets.opt.backward_step(&loss, h.max_grad_norm);
         ctx.updates += 1;
         self.diag[0] = f64::try_from(&loss).unwrap_or(f64::NAN);
         self.diag[1] = f64::try_from(q_taken.mean(Kind::Float)).unwrap_or(f64::NAN);
     }
 }
 
-impl Learner for Dqn {
+impl Learn for Dqn {
+    type Hyper = DqnHyper;
+    const DIAGNOSTICS: &'static [&'static str] = &["td_loss", "q_values", "epsilon"];
+    plumbing!();
+
     fn iterate(&mut self, ctx: &mut Ctx) -> Result<(), LearnError> {
         let h = &self.h;
         let eps = linear(
@@ -234,75 +228,29 @@ impl Learner for Dqn {
             ctx.env_steps as f64,
         );
         // Act epsilon-greedily among legal actions.
-        let space = &self.q.space;
-        let rows = self.workers.rows;
-        let (l, a) = (space.logits_len(), space.action_len());
         let q = tch::no_grad(|| to_host(&self.q.forward(&self.workers.obs.to_tensors(ctx.device))));
-        let nvec: Vec<u32> = space.nvec.iter().map(|&n| n as u32).collect();
-        let mut actions = vec![0i32; rows * a];
-        for r in 0..rows {
-            let mask = self.workers.obs.mask_row(r);
-            let out = &mut actions[r * a..(r + 1) * a];
-            if ctx.rng.unit() < eps {
-                sample_legal(&nvec, mask, &mut ctx.rng, out);
-            } else {
-                argmax_row(&q[r * l..(r + 1) * l], mask, space, out);
-            }
+        let obs = &self.workers.obs;
+        let actions = act_on_q(&q, obs, &self.q.space, &mut ctx.rng, |rng| rng.unit() < eps);
+        // Store the step, then learn.
+        let every = (h.train_frequency, h.target_network_frequency);
+        let due = self.exp.step(&mut self.workers, &actions, ctx, every)?;
+        for _ in 0..due.steps {
+            self.train_step(ctx);
         }
-        self.exp.step(&mut self.workers, &actions, ctx)?;
-        // Learn.
-        let h = &self.h;
-        let warm = (h.learning_starts.min(h.buffer_size as u64) as usize).max(h.batch_size);
-        if self.exp.replay.len() >= warm {
-            for _ in 0..steps_due(&mut self.due, rows, h.train_frequency) {
-                self.train_step(ctx);
-            }
-            let f = self.h.target_network_frequency.max(1);
-            if ctx.env_steps / f > self.last_target / f {
-                target::update(&self.target_vs, &self.vs, self.h.tau)?;
-                self.last_target = ctx.env_steps;
-            }
+        if due.target {
+            self.nets.update_target(self.h.tau)?;
         }
         self.diag[2] = eps;
         Ok(())
     }
 
-    fn state(&self) -> Vec<(String, Tensor)> {
-        let mut s = var_tensors(&self.vs, "");
-        s.extend(var_tensors(&self.target_vs, "target."));
-        s.extend(self.opt.state("optim."));
-        s
-    }
-
-    fn restore(&mut self, ckpt: &Checkpoint) -> Result<(), LearnError> {
-        ckpt.load_vars(&self.vs, "")?;
-        ckpt.load_vars(&self.target_vs, "target.")?;
-        self.opt.load_state("optim.", &ckpt.tensors)?;
-        self.last_target = ckpt.meta.env_steps;
-        Ok(())
-    }
-
-    fn diagnostics(&self) -> Vec<(&'static str, f64)> {
-        ["td_loss", "q_values", "epsilon"]
-            .into_iter()
-            .zip(self.diag)
-            .collect()
-    }
-
-    fn hyper(&self) -> Value {
-        serde_json::to_value(&self.h).unwrap_or(Value::Null)
+    fn resumed(&mut self, ckpt: &Checkpoint) {
+        self.exp.schedule.resume(ckpt.meta.env_steps);
     }
 
     #[cfg(test)]
-    fn greedy(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<i32> {
-        let scores = crate::agent::q_values(&self.q, None, &rows.to_tensors(device));
-        crate::agent::greedy(&scores, rows, &self.q.space)
-    }
-
-    #[cfg(test)]
-    fn value(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<f32> {
-        let scores = crate::agent::q_values(&self.q, None, &rows.to_tensors(device));
-        crate::agent::row_max(&scores, rows.rows)
+    fn net(&mut self) -> crate::agent::Net<'_> {
+        crate::agent::Net::Q(&mut self.q, None)
     }
 }
 

@@ -10,11 +10,10 @@ use std::thread::JoinHandle;
 
 use bot_host_nn::checkpoint::SpecFingerprint;
 use bot_host_nn::obs::{ObsDims, ObsRows};
-use bot_host_policy::{RowOutcome, VecEnv};
+use bot_host_policy::{EpisodeRow, VecEnv};
 use bot_host_sdk::{EnvSpec, rng::mix_seed};
 
 use crate::LearnError;
-use crate::stats::{Episode, RowTotals};
 
 /// What one step of one env produced.
 #[derive(Debug)]
@@ -29,7 +28,9 @@ pub struct StepOut {
     /// the cut as an end. Empty when the env cannot keep final observations.
     pub truncated_rows: Vec<usize>,
     pub final_obs: ObsRows,
-    pub episodes: Vec<Episode>,
+    pub episodes: Vec<EpisodeRow>,
+    /// Per row: the action it played (what was sent, or what its stand-in bot chose).
+    pub taken: Vec<i32>,
 }
 
 impl StepOut {
@@ -42,14 +43,14 @@ impl StepOut {
             truncated_rows: Vec::new(),
             final_obs: ObsRows::new(dims),
             episodes: Vec::new(),
+            taken: Vec::new(),
         }
     }
 }
 
-/// One env and the running totals of its rows' episodes.
+/// One env of a run, stepped into a [`StepOut`].
 pub struct EnvRunner {
     env: Box<dyn VecEnv + Send>,
-    totals: RowTotals,
     rows: usize,
 }
 
@@ -64,11 +65,7 @@ impl std::fmt::Debug for EnvRunner {
 impl EnvRunner {
     pub fn new(env: Box<dyn VecEnv + Send>) -> EnvRunner {
         let rows = env.rows();
-        EnvRunner {
-            env,
-            totals: RowTotals::new(rows),
-            rows,
-        }
+        EnvRunner { env, rows }
     }
 
     pub fn rows(&self) -> usize {
@@ -77,7 +74,6 @@ impl EnvRunner {
 
     pub fn reset(&mut self, seed: u64, out: &mut StepOut) -> Result<(), String> {
         self.env.reset(seed).map_err(|e| e.to_string())?;
-        self.totals = RowTotals::new(self.rows);
         out.obs.clear();
         out.obs.push_batch(&self.env.batch(), self.rows);
         Ok(())
@@ -104,20 +100,11 @@ impl EnvRunner {
         }
         for r in 0..self.rows {
             let (term, trunc) = self.env.done(r);
-            let done = term || trunc;
-            out.dones.push(f32::from(u8::from(done)));
-            let outcome = if done {
-                self.env.outcome(r)
-            } else {
-                RowOutcome::Running
-            };
-            if let Some(e) = self
-                .totals
-                .add(r, out.rewards[r], out.costs[r], done, outcome)
-            {
-                out.episodes.push(e);
-            }
+            out.dones.push(f32::from(u8::from(term || trunc)));
         }
+        out.episodes.extend_from_slice(self.env.finished());
+        out.taken.clear();
+        out.taken.extend_from_slice(self.env.taken());
         Ok(())
     }
 }
@@ -184,7 +171,9 @@ pub struct Workers {
     pub truncated_rows: Vec<usize>,
     pub final_obs: ObsRows,
     /// Episodes that ended on the last step.
-    pub episodes: Vec<Episode>,
+    pub episodes: Vec<EpisodeRow>,
+    /// Per row: the action it played on the last step ([`StepOut::taken`]).
+    pub taken: Vec<i32>,
 }
 
 impl std::fmt::Debug for Workers {
@@ -254,6 +243,7 @@ impl Workers {
             truncated_rows: Vec::new(),
             final_obs: ObsRows::new(dims),
             episodes: Vec::new(),
+            taken: Vec::new(),
         };
         all.exchange(|w, _, ex| Msg::Reset(worker_seed(seed, w), ex))?;
         Ok(all)
@@ -293,6 +283,7 @@ impl Workers {
         self.truncated_rows.clear();
         self.final_obs.clear();
         self.episodes.clear();
+        self.taken.clear();
         let mut first_err = None;
         let mut offset = 0;
         for (i, w) in self.workers.iter_mut().enumerate() {
@@ -312,6 +303,7 @@ impl Workers {
                 .extend(ex.out.truncated_rows.iter().map(|r| r + offset));
             self.final_obs.extend(&ex.out.final_obs);
             self.episodes.extend_from_slice(&ex.out.episodes);
+            self.taken.extend_from_slice(&ex.out.taken);
             offset += w.rows;
             w.buf = Some(ex);
         }

@@ -1,33 +1,16 @@
-//! Evaluation episodes apart from training: an agent on every host row ([`evaluate`]), or one
-//! agent per host slot ([`evaluate_slots`], e.g. a learned agent against `random` when both
-//! players are host slots). Each row plays a fixed quota of episodes, so short episodes are
-//! not over-counted; episode seeds derive from the evaluation seed.
+//! Evaluation episodes apart from training, through the one episode loop: a numbered plan of
+//! episodes on the vector env ([`VecEnv::start`]), an agent on every host row ([`evaluate`]) or
+//! one agent per host slot ([`evaluate_slots`], e.g. a learned agent against `random` when
+//! both players are host slots). Episode `i` always runs from the same seed, whichever env
+//! plays it, and every episode the plan hands out is played to its end, so short episodes are
+//! not over-counted. The results are the env's [`EpisodeRow`]s and their [`Summary`].
 
-use bot_host_policy::{Agent, RowOutcome, VecEnv};
-use bot_host_sdk::rng::mix_seed;
-use serde::Serialize;
+use bot_host_policy::{Agent, EpisodeCounter, EpisodeRow, Episodes, Summary, VecEnv, play_plan};
 
 use crate::LearnError;
-use crate::stats::RowTotals;
 
-/// Results of the counted rows (all rows for [`evaluate`], slot 0 for [`evaluate_slots`]).
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
-pub struct Evaluation {
-    pub episodes: u64,
-    pub wins: u64,
-    pub losses: u64,
-    pub draws: u64,
-    pub mean_return: f64,
-    pub mean_cost: f64,
-    pub mean_len: f64,
-    pub steps: u64,
-}
-
-impl Evaluation {
-    pub fn win_rate(&self) -> f64 {
-        self.wins as f64 / self.episodes.max(1) as f64
-    }
-}
+/// What an evaluation reports: the counted rows' [`Summary`].
+pub type Evaluation = Summary;
 
 /// `agent` drives every row of `env` until `episodes` episodes have been counted.
 pub fn evaluate(
@@ -36,14 +19,8 @@ pub fn evaluate(
     episodes: usize,
     seed: u64,
 ) -> Result<Evaluation, LearnError> {
-    let rows = env.rows();
-    run(
-        &mut [agent],
-        env,
-        episodes,
-        seed,
-        &(0..rows).collect::<Vec<_>>(),
-    )
+    let rows = run(&mut [agent], env, episodes, seed, true)?;
+    Ok(Summary::of(&rows))
 }
 
 /// `agents[s]` drives host slot `s` of every env; the results are slot 0's.
@@ -60,8 +37,19 @@ pub fn evaluate_slots(
             "{rows} rows cannot be split among {slots} agents"
         )));
     }
-    let counted: Vec<usize> = (0..rows).step_by(slots).collect();
-    run(agents, env, episodes, seed, &counted)
+    Ok(Summary::of(&run(agents, env, episodes, seed, false)?))
+}
+
+/// Play until `episodes` counted rows have finished (every row, or slot 0's rows when
+/// `all_rows` is false); the rows, by episode index and row.
+pub fn episodes(
+    agents: &mut [&mut dyn Agent],
+    env: &mut dyn VecEnv,
+    episodes: usize,
+    seed: u64,
+    all_rows: bool,
+) -> Result<Vec<EpisodeRow>, LearnError> {
+    run(agents, env, episodes, seed, all_rows)
 }
 
 fn run(
@@ -69,61 +57,27 @@ fn run(
     env: &mut dyn VecEnv,
     episodes: usize,
     seed: u64,
-    counted: &[usize],
-) -> Result<Evaluation, LearnError> {
-    let rows = env.rows();
+    all_rows: bool,
+) -> Result<Vec<EpisodeRow>, LearnError> {
     let slots = agents.len();
-    let alen = env.spec().action.len();
-    let env_err = |e: bot_host_sdk::BridgeError| LearnError::Env(e.to_string());
-    env.reset(seed).map_err(env_err)?;
-    let mut episode_no = vec![0u64; rows];
-    for r in 0..rows {
-        agents[r % slots].reset(r, mix_seed(seed ^ mix_seed(r as u64)));
-    }
-    // Row quotas: `episodes` spread over the counted rows.
-    let mut quota = vec![0usize; rows];
-    for k in 0..episodes {
-        quota[counted[k % counted.len()]] += 1;
-    }
-    let slot_rows: Vec<Vec<usize>> = (0..slots)
-        .map(|s| (s..rows).step_by(slots).collect())
-        .collect();
-    let mut totals = RowTotals::new(rows);
-    let mut ev = Evaluation::default();
-    let (mut ret, mut cost, mut len) = (0.0, 0.0, 0.0);
-    let mut actions = vec![0i32; rows * alen];
-    while quota.iter().any(|&q| q > 0) {
-        for (s, agent) in agents.iter_mut().enumerate() {
-            agent.act(&env.batch(), &slot_rows[s], &mut actions);
+    // An episode gives one row per host slot of its env.
+    let counted_per_episode = if all_rows {
+        env.spec().host_slots().max(1)
+    } else {
+        1
+    };
+    let plan = Episodes::Numbered(EpisodeCounter::new(
+        seed,
+        episodes.div_ceil(counted_per_episode),
+    ));
+    let mut done = Vec::with_capacity(episodes);
+    play_plan(env, agents, plan, |r| {
+        if all_rows || r.row % slots == 0 {
+            done.push(r.clone());
         }
-        env.step(&actions).map_err(env_err)?;
-        ev.steps += rows as u64;
-        for r in 0..rows {
-            let (t, u) = env.done(r);
-            let (rw, c) = (env.rewards()[r], env.costs()[r]);
-            let Some(e) = totals.add(r, rw, c, t || u, env.outcome(r)) else {
-                continue;
-            };
-            episode_no[r] += 1;
-            agents[r % slots].reset(r, mix_seed(seed ^ mix_seed(r as u64) ^ episode_no[r]));
-            if quota[r] == 0 {
-                continue;
-            }
-            quota[r] -= 1;
-            ev.episodes += 1;
-            match e.outcome {
-                RowOutcome::Win => ev.wins += 1,
-                RowOutcome::Loss => ev.losses += 1,
-                _ => ev.draws += 1,
-            }
-            ret += e.ret;
-            cost += e.cost;
-            len += e.len as f64;
-        }
-    }
-    let n = ev.episodes.max(1) as f64;
-    ev.mean_return = ret / n;
-    ev.mean_cost = cost / n;
-    ev.mean_len = len / n;
-    Ok(ev)
+    })
+    .map_err(|e| LearnError::Env(e.to_string()))?;
+    done.sort_by_key(|r| (r.index, r.row));
+    done.truncate(episodes);
+    Ok(done)
 }

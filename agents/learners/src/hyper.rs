@@ -1,14 +1,44 @@
-//! Hyperparameter overrides: a JSON object merged over an algorithm's defaults, refusing
-//! unknown keys and ill-typed values by name.
+//! Hyperparameters: a JSON object of overrides merged over an algorithm's defaults, refusing
+//! unknown keys, ill-typed values and values out of range by name ([`Hyper`]).
 
 use serde::{Serialize, de::DeserializeOwned};
 use serde_json::{Map, Value};
 
-use crate::{Algo, LearnError};
+use crate::LearnError;
+
+/// An algorithm's hyperparameters: serialisable with a default for every field (the defaults
+/// are the algorithm's sources'), and range checks.
+pub trait Hyper: Serialize + DeserializeOwned + Default {
+    /// The algorithm they are for (its registered name).
+    const ALGORITHM: &'static str;
+
+    /// Each check as `(holds, what must hold)`, in the order they are reported.
+    fn checks(&self) -> Vec<(bool, &'static str)> {
+        Vec::new()
+    }
+
+    /// The defaults with `overrides` merged over them, refused by name where a key is
+    /// unknown, a value ill-typed or a check fails.
+    fn from_overrides(overrides: &Map<String, Value>) -> Result<Self, LearnError> {
+        let h: Self = merge(Self::ALGORITHM, &Self::default(), overrides)?;
+        match h.checks().into_iter().find(|(holds, _)| !holds) {
+            Some((_, what)) => Err(LearnError::Hyper {
+                algo: Self::ALGORITHM,
+                what: what.to_owned(),
+            }),
+            None => Ok(h),
+        }
+    }
+
+    /// Every hyperparameter with its default, as JSON.
+    fn defaults() -> Value {
+        serde_json::to_value(Self::default()).unwrap_or(Value::Null)
+    }
+}
 
 /// `defaults` with every key of `overrides` replaced.
-pub(crate) fn merge<T: Serialize + DeserializeOwned>(
-    algo: Algo,
+fn merge<T: Serialize + DeserializeOwned>(
+    algo: &'static str,
     defaults: &T,
     overrides: &Map<String, Value>,
 ) -> Result<T, LearnError> {
@@ -34,18 +64,6 @@ pub(crate) fn merge<T: Serialize + DeserializeOwned>(
         merged.insert(k.clone(), v.clone());
     }
     serde_json::from_value(Value::Object(merged)).map_err(|e| err(e.to_string()))
-}
-
-/// Refuse a value outside its range, naming it.
-pub(crate) fn check(algo: Algo, ok: bool, what: &str) -> Result<(), LearnError> {
-    if ok {
-        Ok(())
-    } else {
-        Err(LearnError::Hyper {
-            algo,
-            what: what.to_owned(),
-        })
-    }
 }
 
 /// Parse a `key=value` override (for a CLI's `--set`): the value as JSON (`0.001`, `true`,

@@ -13,22 +13,30 @@ use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
-use bot_host_nn::checkpoint::{Checkpoint, var_tensors};
+use bot_host_nn::checkpoint::Checkpoint;
 use bot_host_nn::dist::MaskedCategorical;
 use bot_host_nn::obs::{ObsDims, ObsRows};
 use bot_host_nn::{ActorCritic, NetConfig, Optimizer, returns};
-use bot_host_policy::VecEnv;
+use bot_host_policy::{EpisodeRow, VecEnv};
 use bot_host_sdk::{EnvSpec, Rng, rng::mix_seed};
 use serde::{Deserialize, Serialize};
-use serde_json::{Map, Value};
 use tch::{Device, Kind, Tensor, nn};
 
+use crate::LearnError;
+use crate::algorithm::{ModelFree, Play, Setup};
 use crate::envs::{EnvRunner, StepOut, worker_seed};
-use crate::hyper::{check, merge};
-use crate::onpolicy::{act, to_host, truncation_bootstrap};
-use crate::run::{Ctx, Learner};
-use crate::stats::Episode;
-use crate::{Algo, LearnError};
+use crate::hyper::Hyper;
+use crate::nets::{Learn, Nets, plumbing};
+use crate::onpolicy::{act, actor_critic, to_host, truncation_bootstrap};
+use crate::run::Ctx;
+
+/// IMPALA in the registry; its agent samples from its policy.
+pub static IMPALA: ModelFree = ModelFree {
+    name: "impala",
+    defaults: ImpalaHyper::defaults,
+    build: |s| Ok(Box::new(Impala::new(s)?)),
+    play: Play::Policy,
+};
 
 /// Defaults: torchbeast `monobeast.py` (the paper's Atari settings in its PyTorch form).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -82,13 +90,15 @@ impl Default for ImpalaHyper {
     }
 }
 
-/// The policy network for a spec (also what `load_agent` rebuilds and each actor runs).
-pub(crate) fn network(
-    vs: &nn::VarStore,
-    spec: &EnvSpec,
-    net: &NetConfig,
-) -> Result<ActorCritic, LearnError> {
-    Ok(ActorCritic::new(&(vs.root() / "model"), spec, net)?)
+impl Hyper for ImpalaHyper {
+    const ALGORITHM: &'static str = "impala";
+
+    fn checks(&self) -> Vec<(bool, &'static str)> {
+        vec![(
+            self.unroll_length > 0 && self.batch_size > 0,
+            "unroll_length and batch_size must be at least 1",
+        )]
+    }
 }
 
 /// One actor trajectory of `rows` rows, step-major; `obs` has `unroll + 1` steps.
@@ -103,7 +113,7 @@ struct Unroll {
     bootstrap: Vec<f32>,
     costs: Vec<f32>,
     dones: Vec<f32>,
-    episodes: Vec<Episode>,
+    episodes: Vec<EpisodeRow>,
 }
 
 /// Named host copies of the learner's variables.
@@ -116,11 +126,10 @@ struct Shared {
     stop: AtomicBool,
 }
 
-pub(crate) struct Impala {
+struct Impala {
     h: ImpalaHyper,
-    vs: nn::VarStore,
+    nets: Nets,
     model: ActorCritic,
-    opt: Optimizer,
     shared: Arc<Shared>,
     rx: Option<Receiver<Result<Unroll, String>>>,
     actors: Vec<JoinHandle<()>>,
@@ -141,21 +150,10 @@ fn publish(vs: &nn::VarStore, shared: &Shared) {
 }
 
 impl Impala {
-    pub(crate) fn new(
-        envs: Vec<Box<dyn VecEnv + Send>>,
-        spec: &EnvSpec,
-        overrides: &Map<String, Value>,
-        seed: u64,
-        device: Device,
-    ) -> Result<Impala, LearnError> {
-        let h: ImpalaHyper = merge(Algo::Impala, &ImpalaHyper::default(), overrides)?;
-        check(
-            Algo::Impala,
-            h.unroll_length > 0 && h.batch_size > 0,
-            "unroll_length and batch_size must be at least 1",
-        )?;
-        let vs = nn::VarStore::new(device);
-        let model = network(&vs, spec, &h.net)?;
+    fn new(s: Setup<'_>) -> Result<Impala, LearnError> {
+        let (envs, spec, seed) = (s.envs, s.spec, s.seed);
+        let h = ImpalaHyper::from_overrides(s.hyper)?;
+        let (vs, model) = actor_critic(spec, &h.net, s.device)?;
         let opt = Optimizer::rmsprop(&vs, h.learning_rate, h.rms_alpha, h.rms_eps);
         let shared = Arc::new(Shared {
             version: AtomicU64::new(0),
@@ -176,9 +174,8 @@ impl Impala {
         Ok(Impala {
             dims: ObsDims::new(spec),
             h,
-            vs,
+            nets: Nets::new(vs, None, opt)?,
             model,
-            opt,
             shared,
             rx: Some(rx),
             actors,
@@ -198,8 +195,7 @@ fn actor(
 ) {
     let (unroll, discount) = (h.unroll_length, h.discounting as f32);
     let run = || -> Result<(), String> {
-        let vs = nn::VarStore::new(Device::Cpu);
-        let model = network(&vs, spec, &h.net).map_err(|e| e.to_string())?;
+        let (vs, model) = actor_critic(spec, &h.net, Device::Cpu).map_err(|e| e.to_string())?;
         let vars = vs.variables();
         let mut runner = EnvRunner::new(env);
         let rows = runner.rows();
@@ -269,12 +265,16 @@ fn actor(
     }
 }
 
-impl Learner for Impala {
+impl Learn for Impala {
+    type Hyper = ImpalaHyper;
+    const DIAGNOSTICS: &'static [&'static str] =
+        &["policy_loss", "baseline_loss", "entropy", "mean_rho"];
+    plumbing!(policy: model);
+
     fn iterate(&mut self, ctx: &mut Ctx) -> Result<(), LearnError> {
         let h = &self.h;
-        if h.anneal_lr {
-            self.opt.lr = ctx.remaining() * h.learning_rate;
-        }
+        self.nets
+            .anneal(h.anneal_lr, h.learning_rate, ctx.remaining());
         // Gather at least `batch_size` trajectories from the actors.
         let rx = self
             .rx
@@ -354,9 +354,9 @@ impl Learner for Impala {
         let baseline_loss = 0.5 * (vs - values.narrow(0, 0, steps)).square().sum(Kind::Float);
         let entropy_loss = -dist.entropy().sum(Kind::Float);
         let loss = &pg_loss + h.baseline_cost * &baseline_loss + h.entropy_cost * &entropy_loss;
-        self.opt.backward_step(&loss, Some(h.max_grad_norm));
+        self.nets.opt.backward_step(&loss, Some(h.max_grad_norm));
         ctx.updates += 1;
-        publish(&self.vs, &self.shared);
+        publish(&self.nets.vs, &self.shared);
         let f = |t: &Tensor| f64::try_from(t).unwrap_or(f64::NAN) / steps as f64;
         let rho_mean = log_rhos
             .iter()
@@ -367,41 +367,6 @@ impl Learner for Impala {
         Ok(())
     }
 
-    fn state(&self) -> Vec<(String, Tensor)> {
-        let mut s = var_tensors(&self.vs, "");
-        s.extend(self.opt.state("optim."));
-        s
-    }
-
-    fn restore(&mut self, ckpt: &Checkpoint) -> Result<(), LearnError> {
-        ckpt.load_vars(&self.vs, "")?;
-        self.opt.load_state("optim.", &ckpt.tensors)?;
-        publish(&self.vs, &self.shared);
-        Ok(())
-    }
-
-    fn diagnostics(&self) -> Vec<(&'static str, f64)> {
-        ["policy_loss", "baseline_loss", "entropy", "mean_rho"]
-            .into_iter()
-            .zip(self.diag)
-            .collect()
-    }
-
-    fn hyper(&self) -> Value {
-        serde_json::to_value(&self.h).unwrap_or(Value::Null)
-    }
-
-    #[cfg(test)]
-    fn greedy(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<i32> {
-        let scores = crate::agent::policy_probs(&self.model, &rows.to_tensors(device));
-        crate::agent::greedy(&scores, rows, &self.model.space)
-    }
-
-    #[cfg(test)]
-    fn value(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<f32> {
-        crate::onpolicy::state_values(&self.model, rows, device)
-    }
-
     fn finish(&mut self) {
         self.shared.stop.store(true, Ordering::SeqCst);
         self.rx.take();
@@ -409,10 +374,14 @@ impl Learner for Impala {
             let _ = a.join();
         }
     }
+
+    fn resumed(&mut self, _: &Checkpoint) {
+        publish(&self.nets.vs, &self.shared);
+    }
 }
 
 impl Drop for Impala {
     fn drop(&mut self) {
-        self.finish();
+        Learn::finish(self);
     }
 }

@@ -2,27 +2,31 @@
 //!
 //! This crate owns the algorithms (one file each, CleanRL style: hyperparameters with their
 //! sources, rollout, loss, update), the training run around them ([`train`]: threaded
-//! environments, progress, metrics, checkpoints, resume, a clean stop) and the agent that plays
-//! from a checkpoint ([`load_agent`]). It sees only the adapter, an `EnvSpec` and batches from
+//! environments, progress, metrics, checkpoints, resume, a clean stop), the agent that plays
+//! from a checkpoint ([`load_agent`]) and the registry of algorithms that training and loading
+//! go through ([`Algorithm`], [`ALGORITHMS`]). It sees only the adapter, an `EnvSpec` and batches from
 //! [`VecEnv`]s, so it works on every bridge; it must never know which game it plays, never
 //! link a bridge or the host, and never leave a half-written file in a run's folder.
 //!
 //! # Library API
 //!
 //! ```text
-//! Algo::from_str("ppo") -> Result<Algo, LearnError>   // ppo, a2c, dqn, rainbow, impala
-//! Algo::default_hyper(self) -> serde_json::Value       // every hyperparameter and its default
+//! ALGORITHMS: [&dyn Algorithm; 5]                     // ppo, a2c, dqn, rainbow, impala
+//! find(&registry, "ppo") -> Result<&dyn Algorithm, LearnError>   // the error lists the names
+//! algo.name() / algo.default_hyper() -> serde_json::Value   // every hyperparameter, default
 //! hyper::parse_override("learning_rate=1e-3") -> Option<(String, Value)>   // for `--set`
-//! train(algo, envs: Vec<Box<dyn VecEnv + Send>>, &TrainConfig, out_dir: &Path,
+//! train(algo: &dyn Algorithm, envs: Vec<Box<dyn VecEnv + Send>>, &TrainConfig, out_dir: &Path,
 //!       &mut dyn TrainHooks) -> Result<TrainSummary, LearnError>
+//! train_with_expert(algo, envs, &TrainConfig, Option<expert>, out_dir, hooks)  // scheme 2
 //! load_agent(path: &Path, &EnvSpec, tch::Device) -> Result<Box<dyn Agent>, LearnError>
 //! load_agent_with(path, &EnvSpec, tch::Device, AgentOptions { greedy, epsilon }) -> ...
+//! load_agent_from(&registry, path, &EnvSpec, tch::Device, AgentOptions) -> ... // any registry
 //! resolve_checkpoint(path) -> Result<PathBuf, LearnError>  // file, or DIR's final, else newest
 //! evaluate(&mut dyn Agent, &mut dyn VecEnv, episodes, seed) -> Result<Evaluation, LearnError>
 //! eval::evaluate_slots(&mut [&mut dyn Agent], &mut dyn VecEnv, episodes, seed) -> ...
 //! Versus::new(two_host_slot_env, opponent: Box<dyn Agent>) -> Result<Versus, BridgeError>
-//! train_with(name, &build_learner, envs, &TrainConfig, out_dir, hooks)  // a learner of another
-//!                                                   // crate (impl Learner) through the same run
+//! impl Algorithm for X { .. build(Setup) -> Box<dyn Learner> .. }  // an algorithm of another
+//!                                                   // crate, through the same run and loaders
 //! envs::Workers::start(envs, &spec, seed)           // every env on its thread, one batch of rows
 //! ```
 //!
@@ -47,11 +51,13 @@
 //! sampling with a seeded RNG), except IMPALA, whose actors run asynchronously by design.
 
 pub mod agent;
+pub mod algorithm;
 pub mod energy;
 pub mod envs;
 pub mod eval;
 pub mod hyper;
 mod metrics;
+mod nets;
 mod offpolicy;
 mod onpolicy;
 mod run;
@@ -66,79 +72,23 @@ pub mod impala;
 pub mod ppo;
 pub mod rainbow;
 
-use std::fmt;
-use std::str::FromStr;
-
 pub use agent::{AgentOptions, load_agent, load_agent_with, resolve_checkpoint};
+pub use algorithm::{ALGORITHMS, Algorithm, Setup, find, load_agent_from, names};
 pub use bot_host_policy::VecEnv;
 pub use eval::{Evaluation, evaluate};
 pub use run::{
-    BuildLearner, Ctx, Learner, NoHooks, Progress, TrainConfig, TrainHooks, TrainSummary, train,
-    train_with,
+    Ctx, Learner, NoHooks, Progress, TrainConfig, TrainHooks, TrainSummary, train,
+    train_with_expert,
 };
 pub use versus::Versus;
-
-/// The learning algorithms.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Algo {
-    Ppo,
-    A2c,
-    Dqn,
-    Rainbow,
-    Impala,
-}
-
-impl Algo {
-    pub const ALL: [Algo; 5] = [Algo::Ppo, Algo::A2c, Algo::Dqn, Algo::Rainbow, Algo::Impala];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Algo::Ppo => "ppo",
-            Algo::A2c => "a2c",
-            Algo::Dqn => "dqn",
-            Algo::Rainbow => "rainbow",
-            Algo::Impala => "impala",
-        }
-    }
-
-    /// Every hyperparameter of the algorithm with its default (the keys `TrainConfig::hyper`
-    /// may override).
-    pub fn default_hyper(self) -> serde_json::Value {
-        let v = match self {
-            Algo::Ppo => serde_json::to_value(ppo::PpoHyper::default()),
-            Algo::A2c => serde_json::to_value(a2c::A2cHyper::default()),
-            Algo::Dqn => serde_json::to_value(dqn::DqnHyper::default()),
-            Algo::Rainbow => serde_json::to_value(rainbow::RainbowHyper::default()),
-            Algo::Impala => serde_json::to_value(impala::ImpalaHyper::default()),
-        };
-        v.unwrap_or(serde_json::Value::Null)
-    }
-}
-
-impl fmt::Display for Algo {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Algo {
-    type Err = LearnError;
-
-    fn from_str(s: &str) -> Result<Algo, LearnError> {
-        Algo::ALL
-            .into_iter()
-            .find(|a| a.name().eq_ignore_ascii_case(s))
-            .ok_or_else(|| LearnError::UnknownAlgo(s.to_owned()))
-    }
-}
 
 /// Everything a learner refuses, each naming the input at fault.
 #[derive(Debug, thiserror::Error)]
 pub enum LearnError {
-    #[error("unknown algorithm `{0}` (valid: ppo, a2c, dqn, rainbow, impala)")]
-    UnknownAlgo(String),
+    #[error("unknown algorithm `{name}` (valid: {valid})")]
+    UnknownAlgo { name: String, valid: String },
     #[error("{algo} hyperparameters: {what}")]
-    Hyper { algo: Algo, what: String },
+    Hyper { algo: &'static str, what: String },
     #[error("environment: {0}")]
     Env(String),
     #[error(

@@ -1,18 +1,29 @@
-//! What the on-policy learners (PPO, A2C) and IMPALA's actors share: acting with a masked
-//! policy on a batch of rows, bootstrapping past time limits, and collecting a `T`-step
-//! rollout from the workers.
+//! What the on-policy learners (PPO, A2C) and IMPALA share: their policy network, acting
+//! with a masked policy on a batch of rows, bootstrapping past time limits, and collecting a
+//! `T`-step rollout from the workers with its GAE advantages.
 
 use bot_host_nn::dist::{MaskedCategorical, sample_row};
 use bot_host_nn::obs::{Obs, ObsRows};
-use bot_host_nn::{ActionSpace, ActorCritic};
-use bot_host_sdk::Rng;
-use tch::{Kind, Tensor};
+use bot_host_nn::{ActionSpace, ActorCritic, NetConfig, returns};
+use bot_host_sdk::{EnvSpec, Rng};
+use tch::{Device, Kind, Tensor, nn};
 
 use crate::LearnError;
 use crate::envs::Workers;
 use crate::run::Ctx;
 
 pub(crate) use bot_host_nn::to_host;
+
+/// The policy network `model` of a spec on `device` (also what `load_agent` rebuilds).
+pub(crate) fn actor_critic(
+    spec: &EnvSpec,
+    net: &NetConfig,
+    device: Device,
+) -> Result<(nn::VarStore, ActorCritic), LearnError> {
+    let vs = nn::VarStore::new(device);
+    let model = ActorCritic::new(&(vs.root() / "model"), spec, net)?;
+    Ok((vs, model))
+}
 
 /// One decision for every row of `rows` (already on the device as `obs`).
 pub(crate) struct Acted {
@@ -104,7 +115,7 @@ impl Rollout {
 
 /// Run the policy for `steps` vector steps on every worker, counting them in `ctx`. The
 /// rewards of steps that truncated an episode include [`truncation_bootstrap`].
-pub(crate) fn collect(
+fn collect(
     model: &ActorCritic,
     workers: &mut Workers,
     steps: usize,
@@ -146,6 +157,27 @@ pub(crate) fn collect(
     }
     ro.last_values = state_values(model, &workers.obs, ctx.device);
     Ok(ro)
+}
+
+/// [`collect`] `steps` steps, then GAE (`gamma`, `lambda`) over them: the rollout, its
+/// advantages and its returns.
+pub(crate) fn collect_with_gae(
+    model: &ActorCritic,
+    workers: &mut Workers,
+    steps: usize,
+    (gamma, lambda): (f64, f64),
+    ctx: &mut Ctx,
+) -> Result<(Rollout, Vec<f32>, Vec<f32>), LearnError> {
+    let ro = collect(model, workers, steps, gamma as f32, ctx)?;
+    let (adv, ret) = returns::gae(
+        &ro.rewards,
+        &ro.values,
+        &ro.dones,
+        &ro.last_values,
+        gamma as f32,
+        lambda as f32,
+    );
+    Ok((ro, adv, ret))
 }
 
 /// The explained variance of `values` as predictors of `returns` (CleanRL's diagnostic).

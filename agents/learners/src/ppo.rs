@@ -6,21 +6,28 @@
 //! rate, global gradient-norm clipping and an optional target-KL early stop. Actions follow an
 //! invalid-action-masked categorical per branch (Huang & Ontañón 2020).
 
-use bot_host_nn::checkpoint::{Checkpoint, var_tensors};
 use bot_host_nn::dist::MaskedCategorical;
 use bot_host_nn::obs::Obs;
-use bot_host_nn::{ActorCritic, NetConfig, Optimizer, returns};
-use bot_host_policy::VecEnv;
+use bot_host_nn::{ActorCritic, NetConfig, Optimizer};
 use bot_host_sdk::{EnvSpec, Rng};
 use serde::{Deserialize, Serialize};
-use serde_json::{Map, Value};
-use tch::{Device, Kind, Tensor, nn};
+use tch::{Kind, Tensor, nn};
 
+use crate::LearnError;
+use crate::algorithm::{ModelFree, Play, Setup};
 use crate::envs::Workers;
-use crate::hyper::{check, merge};
-use crate::onpolicy::{collect, explained_variance, permutation};
-use crate::run::{Ctx, Learner};
-use crate::{Algo, LearnError};
+use crate::hyper::Hyper;
+use crate::nets::{Learn, Nets, plumbing};
+use crate::onpolicy::{actor_critic, collect_with_gae, explained_variance, permutation};
+use crate::run::Ctx;
+
+/// PPO in the registry; its agent samples from its policy.
+pub static PPO: ModelFree = ModelFree {
+    name: "ppo",
+    defaults: PpoHyper::defaults,
+    build: |s| Ok(Box::new(Ppo::new(s)?)),
+    play: Play::Policy,
+};
 
 /// Defaults: CleanRL `ppo_atari.py` (which follows the paper's Atari settings).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -79,28 +86,28 @@ impl Default for PpoHyper {
     }
 }
 
-impl PpoHyper {
-    pub(crate) fn from_overrides(o: &Map<String, Value>) -> Result<PpoHyper, LearnError> {
-        let h: PpoHyper = merge(Algo::Ppo, &PpoHyper::default(), o)?;
-        let a = Algo::Ppo;
-        check(a, h.num_steps > 0, "num_steps must be at least 1")?;
-        check(
-            a,
-            h.num_minibatches > 0,
-            "num_minibatches must be at least 1",
-        )?;
-        check(a, (0.0..=1.0).contains(&h.gamma), "gamma must be in [0, 1]")?;
-        check(
-            a,
-            (0.0..=1.0).contains(&h.gae_lambda),
-            "gae_lambda must be in [0, 1]",
-        )?;
-        check(a, h.learning_rate > 0.0, "learning_rate must be positive")?;
-        Ok(h)
+impl Hyper for PpoHyper {
+    const ALGORITHM: &'static str = "ppo";
+
+    fn checks(&self) -> Vec<(bool, &'static str)> {
+        vec![
+            (self.num_steps > 0, "num_steps must be at least 1"),
+            (
+                self.num_minibatches > 0,
+                "num_minibatches must be at least 1",
+            ),
+            ((0.0..=1.0).contains(&self.gamma), "gamma must be in [0, 1]"),
+            (
+                (0.0..=1.0).contains(&self.gae_lambda),
+                "gae_lambda must be in [0, 1]",
+            ),
+            (self.learning_rate > 0.0, "learning_rate must be positive"),
+        ]
     }
 }
 
-/// The policy network for a spec (also what `load_agent` rebuilds).
+/// The policy network for a spec (also what `load_agent` rebuilds; public for the PyTorch
+/// comparison bench).
 pub fn network(
     vs: &nn::VarStore,
     spec: &EnvSpec,
@@ -109,34 +116,24 @@ pub fn network(
     Ok(ActorCritic::new(&(vs.root() / "model"), spec, net)?)
 }
 
-pub(crate) struct Ppo {
+struct Ppo {
     h: PpoHyper,
-    vs: nn::VarStore,
+    nets: Nets,
     model: ActorCritic,
-    opt: Optimizer,
     workers: Workers,
     diag: [f64; 7],
 }
 
 impl Ppo {
-    pub(crate) fn new(
-        envs: Vec<Box<dyn VecEnv + Send>>,
-        spec: &EnvSpec,
-        overrides: &Map<String, Value>,
-        seed: u64,
-        device: Device,
-    ) -> Result<Ppo, LearnError> {
-        let h = PpoHyper::from_overrides(overrides)?;
-        let vs = nn::VarStore::new(device);
-        let model = network(&vs, spec, &h.net)?;
+    fn new(s: Setup<'_>) -> Result<Ppo, LearnError> {
+        let h = PpoHyper::from_overrides(s.hyper)?;
+        let (vs, model) = actor_critic(s.spec, &h.net, s.device)?;
         let opt = Optimizer::adam(&vs, h.learning_rate, h.adam_eps);
-        let workers = Workers::start(envs, spec, seed)?;
         Ok(Ppo {
-            h,
-            vs,
+            nets: Nets::new(vs, None, opt)?,
             model,
-            opt,
-            workers,
+            workers: Workers::start(s.envs, s.spec, s.seed)?,
+            h,
             diag: [f64::NAN; 7],
         })
     }
@@ -235,28 +232,26 @@ pub fn update(
     st
 }
 
-impl Learner for Ppo {
+impl Learn for Ppo {
+    type Hyper = PpoHyper;
+    const DIAGNOSTICS: &'static [&'static str] = &[
+        "policy_loss",
+        "value_loss",
+        "entropy",
+        "approx_kl",
+        "clipfrac",
+        "explained_variance",
+        "learning_rate",
+    ];
+    plumbing!(policy: model);
+
     fn iterate(&mut self, ctx: &mut Ctx) -> Result<(), LearnError> {
         let h = &self.h;
-        if h.anneal_lr {
-            self.opt.lr = ctx.remaining() * h.learning_rate;
-        }
-        // Rollout.
-        let ro = collect(
-            &self.model,
-            &mut self.workers,
-            h.num_steps,
-            h.gamma as f32,
-            ctx,
-        )?;
-        let (adv, ret) = returns::gae(
-            &ro.rewards,
-            &ro.values,
-            &ro.dones,
-            &ro.last_values,
-            h.gamma as f32,
-            h.gae_lambda as f32,
-        );
+        self.nets
+            .anneal(h.anneal_lr, h.learning_rate, ctx.remaining());
+        // Rollout and GAE.
+        let (steps, gae) = (h.num_steps, (h.gamma, h.gae_lambda));
+        let (ro, adv, ret) = collect_with_gae(&self.model, &mut self.workers, steps, gae, ctx)?;
         let dev = ctx.device;
         let (obs, actions) = ro.flat();
         let batch = UpdateBatch {
@@ -267,7 +262,7 @@ impl Learner for Ppo {
             adv: Tensor::from_slice(&adv).to_device(dev),
             ret: Tensor::from_slice(&ret).to_device(dev),
         };
-        let st = update(&self.model, &mut self.opt, h, &batch, &mut ctx.rng);
+        let st = update(&self.model, &mut self.nets.opt, h, &batch, &mut ctx.rng);
         ctx.updates += st.steps;
         let n = st.steps.max(1) as f64;
         let (pg_sum, v_sum, ent_sum, kl, clipfracs) =
@@ -280,48 +275,8 @@ impl Learner for Ppo {
             kl,
             clipfracs / n,
             ev,
-            self.opt.lr,
+            self.nets.opt.lr,
         ];
         Ok(())
-    }
-
-    fn state(&self) -> Vec<(String, Tensor)> {
-        let mut s = var_tensors(&self.vs, "");
-        s.extend(self.opt.state("optim."));
-        s
-    }
-
-    fn restore(&mut self, ckpt: &Checkpoint) -> Result<(), LearnError> {
-        ckpt.load_vars(&self.vs, "")?;
-        self.opt.load_state("optim.", &ckpt.tensors)?;
-        Ok(())
-    }
-
-    fn diagnostics(&self) -> Vec<(&'static str, f64)> {
-        let names = [
-            "policy_loss",
-            "value_loss",
-            "entropy",
-            "approx_kl",
-            "clipfrac",
-            "explained_variance",
-            "learning_rate",
-        ];
-        names.into_iter().zip(self.diag).collect()
-    }
-
-    fn hyper(&self) -> Value {
-        serde_json::to_value(&self.h).unwrap_or(Value::Null)
-    }
-
-    #[cfg(test)]
-    fn greedy(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<i32> {
-        let scores = crate::agent::policy_probs(&self.model, &rows.to_tensors(device));
-        crate::agent::greedy(&scores, rows, &self.model.space)
-    }
-
-    #[cfg(test)]
-    fn value(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<f32> {
-        crate::onpolicy::state_values(&self.model, rows, device)
     }
 }

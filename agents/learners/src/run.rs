@@ -6,19 +6,20 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use bot_host_nn::checkpoint::{Checkpoint, CheckpointMeta, SpecFingerprint, write_atomic};
-use bot_host_policy::VecEnv;
-use bot_host_sdk::{EnvSpec, Rng, rng::mix_seed};
+use bot_host_policy::{Agent, EpisodeRow, VecEnv};
+use bot_host_sdk::{Rng, rng::mix_seed};
 use serde::Serialize;
 use serde_json::{Map, Value, json};
 use tch::{Device, Tensor};
 
+use crate::algorithm::{Algorithm, Setup};
 use crate::energy::EnergyMeter;
 use crate::metrics::Metrics;
-use crate::stats::{Episode, EpisodeStats};
-use crate::{Algo, LearnError, a2c, dqn, envs, impala, ppo, rainbow};
+use crate::stats::EpisodeStats;
+use crate::{LearnError, envs};
 
 /// How to run a training job. `hyper` overrides the algorithm's defaults by name
-/// ([`Algo::default_hyper`] lists them); unknown keys are refused.
+/// ([`Algorithm::default_hyper`] lists them); unknown keys are refused.
 #[derive(Debug, Clone)]
 pub struct TrainConfig {
     /// Environment steps (rows x vector steps) to train for, in total over resumes.
@@ -114,9 +115,9 @@ pub struct TrainSummary {
     pub hyperparameters: Value,
 }
 
-/// What the run asks of an algorithm. The five learners of this crate implement it; a learner
-/// of another crate (S-ORACLE in `bot-host-oracle`) implements it too and runs through
-/// [`train_with`], so every algorithm gets the same folder, metrics, checkpoints and resume.
+/// What the run asks of an algorithm's learner (built by [`Algorithm::build`]). The five
+/// learners of this crate implement it, and so does a learner of another crate (S-ORACLE in
+/// `bot-host-oracle`), so every algorithm gets the same folder, metrics, checkpoints and resume.
 pub trait Learner {
     /// Collect experience and update; advance `ctx` (env steps, updates, episodes).
     fn iterate(&mut self, ctx: &mut Ctx) -> Result<(), LearnError>;
@@ -130,14 +131,20 @@ pub trait Learner {
     fn hyper(&self) -> Value;
     /// Stop any threads of the learner's own.
     fn finish(&mut self) {}
-    /// Greedy actions of the current network for `rows` (this crate's tests compare loaded
-    /// agents to it).
+    /// The network being trained (this crate's tests compare loaded agents to it and read
+    /// learned values from it).
     #[cfg(test)]
-    fn greedy(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<i32>;
-    /// The network's value of each of `rows` (Q learners: the highest Q of the row; this
-    /// crate's tests read learned values from it).
+    fn net(&mut self) -> crate::agent::Net<'_>;
+    /// Greedy actions of the current network for `rows`.
     #[cfg(test)]
-    fn value(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<f32>;
+    fn greedy(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<i32> {
+        self.net().greedy(rows, device)
+    }
+    /// The network's value of each of `rows` (Q learners: the highest Q of the row).
+    #[cfg(test)]
+    fn value(&mut self, rows: &bot_host_nn::obs::ObsRows, device: Device) -> Vec<f32> {
+        self.net().value(rows, device)
+    }
 }
 
 /// Run-wide counters and the learner's random stream.
@@ -153,10 +160,10 @@ pub struct Ctx {
 
 impl Ctx {
     /// Count one vector step of `costs.len()` rows and the episodes it ended.
-    pub fn record(&mut self, costs: &[f32], episodes: &[Episode]) {
+    pub fn record(&mut self, costs: &[f32], episodes: &[EpisodeRow]) {
         self.env_steps += costs.len() as u64;
         self.stats.add_costs(costs);
-        episodes.iter().for_each(|&e| self.stats.record(e));
+        episodes.iter().for_each(|e| self.stats.record(e));
     }
 
     /// Fraction of the run still ahead (for linear annealing), in (0, 1].
@@ -214,65 +221,39 @@ pub fn checkpoints(dir: &Path) -> Vec<(u64, PathBuf)> {
     v
 }
 
-pub(crate) fn build(
-    algo: Algo,
-    envs: Vec<Box<dyn VecEnv + Send>>,
-    spec: &EnvSpec,
-    hyper: &Map<String, Value>,
-    seed: u64,
-    device: Device,
-) -> Result<Box<dyn Learner>, LearnError> {
-    Ok(match algo {
-        Algo::Ppo => Box::new(ppo::Ppo::new(envs, spec, hyper, seed, device)?),
-        Algo::A2c => Box::new(a2c::A2c::new(envs, spec, hyper, seed, device)?),
-        Algo::Dqn => Box::new(dqn::Dqn::new(envs, spec, hyper, seed, device)?),
-        Algo::Rainbow => Box::new(rainbow::Rainbow::new(envs, spec, hyper, seed, device)?),
-        Algo::Impala => Box::new(impala::Impala::new(envs, spec, hyper, seed, device)?),
-    })
-}
-
 /// Train `algo` on `envs` (one VecEnv per worker thread, all with the same spec) into
 /// `out_dir`. See the crate docs for the folder's contents.
 ///
 /// On CPU the result is a function of `cfg.seed` (IMPALA excepted), provided no other thread
 /// of the process draws from libtorch's process-wide RNG during the run.
 pub fn train(
-    algo: Algo,
+    algo: &dyn Algorithm,
     envs: Vec<Box<dyn VecEnv + Send>>,
     cfg: &TrainConfig,
     out_dir: &Path,
     hooks: &mut dyn TrainHooks,
 ) -> Result<TrainSummary, LearnError> {
-    let build = |envs: Vec<Box<dyn VecEnv + Send>>,
-                 spec: &EnvSpec,
-                 hyper: &Map<String, Value>,
-                 seed: u64,
-                 device: Device| build(algo, envs, spec, hyper, seed, device);
-    train_with(algo.name(), &build, envs, cfg, out_dir, hooks)
+    train_with_expert(algo, envs, cfg, None, out_dir, hooks)
 }
 
-/// How [`train_with`] builds a learner: from the envs, their common spec, the hyperparameter
-/// overrides (a resumed checkpoint's, then the run's), the run's seed and the device.
-pub type BuildLearner<'a> = dyn Fn(
-        Vec<Box<dyn VecEnv + Send>>,
-        &EnvSpec,
-        &Map<String, Value>,
-        u64,
-        Device,
-    ) -> Result<Box<dyn Learner>, LearnError>
-    + 'a;
-
-/// [`train`] for any [`Learner`]: `algorithm` is the name its checkpoints carry (a resumed
-/// checkpoint must carry the same one).
-pub fn train_with(
-    algorithm: &str,
-    build: &BuildLearner<'_>,
+/// [`train`] with an expert whose play `algorithm` learns from first (refused unless it
+/// [`learns_from_expert`](Algorithm::learns_from_expert)). Its checkpoints carry its name; a
+/// resumed checkpoint must carry the same one.
+pub fn train_with_expert(
+    algorithm: &dyn Algorithm,
     envs: Vec<Box<dyn VecEnv + Send>>,
     cfg: &TrainConfig,
+    expert: Option<Box<dyn Agent + Send>>,
     out_dir: &Path,
     hooks: &mut dyn TrainHooks,
 ) -> Result<TrainSummary, LearnError> {
-    let algo = algorithm;
+    let algo = algorithm.name();
+    if expert.is_some() && !algorithm.learns_from_expert() {
+        return Err(LearnError::run(
+            out_dir,
+            format!("{} does not learn from an expert", algorithm.title()),
+        ));
+    }
     if cfg.steps == 0 {
         return Err(LearnError::run(out_dir, "steps must be at least 1"));
     }
@@ -322,7 +303,14 @@ pub fn train_with(
     if let Device::Cuda(_) = cfg.device {
         tch::Cuda::manual_seed_all(run_seed);
     }
-    let mut learner = build(envs, &spec, &overrides, run_seed, cfg.device)?;
+    let mut learner = algorithm.build(Setup {
+        envs,
+        spec: &spec,
+        hyper: &overrides,
+        seed: run_seed,
+        device: cfg.device,
+        expert,
+    })?;
     let mut ctx = Ctx {
         env_steps: start_steps,
         updates: 0,

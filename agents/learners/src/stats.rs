@@ -1,70 +1,18 @@
-//! Episode bookkeeping: per-row running sums while an episode runs, and a window of the last
-//! [`WINDOW`] finished episodes for the figures a run reports (as SB3's `ep_info_buffer`).
+//! The figures a run reports: a window of the last [`WINDOW`] finished episodes (as SB3's
+//! `ep_info_buffer`) and run totals. The episodes themselves are the vector env's
+//! [`EpisodeRow`]s, booked by the one episode loop (`bot_host_env::PoolEnv`).
 
 use std::collections::VecDeque;
 
-use bot_host_policy::RowOutcome;
+use bot_host_policy::{EpisodeRow, Outcome};
 
 /// Finished episodes the reported means cover.
 pub const WINDOW: usize = 100;
 
-/// One finished episode of one row.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Episode {
-    pub ret: f64,
-    pub cost: f64,
-    pub len: u64,
-    pub outcome: RowOutcome,
-}
-
-/// Running sums of each row's current episode.
-#[derive(Debug, Clone, Default)]
-pub struct RowTotals {
-    ret: Vec<f64>,
-    cost: Vec<f64>,
-    len: Vec<u64>,
-}
-
-impl RowTotals {
-    pub fn new(rows: usize) -> RowTotals {
-        RowTotals {
-            ret: vec![0.0; rows],
-            cost: vec![0.0; rows],
-            len: vec![0; rows],
-        }
-    }
-
-    /// Add row `row`'s step; returns the episode if it ended on this step.
-    pub fn add(
-        &mut self,
-        row: usize,
-        reward: f32,
-        cost: f32,
-        done: bool,
-        outcome: RowOutcome,
-    ) -> Option<Episode> {
-        self.ret[row] += f64::from(reward);
-        self.cost[row] += f64::from(cost);
-        self.len[row] += 1;
-        done.then(|| {
-            let e = Episode {
-                ret: self.ret[row],
-                cost: self.cost[row],
-                len: self.len[row],
-                outcome,
-            };
-            self.ret[row] = 0.0;
-            self.cost[row] = 0.0;
-            self.len[row] = 0;
-            e
-        })
-    }
-}
-
 /// The figures of a run: the recent window and the totals.
 #[derive(Debug, Clone, Default)]
 pub struct EpisodeStats {
-    recent: VecDeque<Episode>,
+    recent: VecDeque<EpisodeRow>,
     pub episodes: u64,
     /// Sum of every step's cost over the whole run (Safety Gym's CumulativeCost).
     pub cumulative_cost: f64,
@@ -74,11 +22,11 @@ pub struct EpisodeStats {
 }
 
 impl EpisodeStats {
-    pub fn record(&mut self, e: Episode) {
+    pub fn record(&mut self, e: &EpisodeRow) {
         if self.recent.len() == WINDOW {
             self.recent.pop_front();
         }
-        self.recent.push_back(e);
+        self.recent.push_back(e.clone());
         self.episodes += 1;
         if e.ret < 0.0 {
             self.negative_return -= e.ret;
@@ -89,7 +37,7 @@ impl EpisodeStats {
         self.cumulative_cost += costs.iter().map(|&c| f64::from(c)).sum::<f64>();
     }
 
-    fn mean(&self, f: impl Fn(&Episode) -> f64) -> f64 {
+    fn mean(&self, f: impl Fn(&EpisodeRow) -> f64) -> f64 {
         if self.recent.is_empty() {
             return f64::NAN;
         }
@@ -103,7 +51,7 @@ impl EpisodeStats {
 
     /// Fraction of the window's episodes that were won.
     pub fn win_rate(&self) -> f64 {
-        self.mean(|e| f64::from(u8::from(e.outcome == RowOutcome::Win)))
+        self.mean(|e| f64::from(u8::from(e.outcome == Outcome::Win)))
     }
 
     pub fn mean_cost(&self) -> f64 {
@@ -111,6 +59,6 @@ impl EpisodeStats {
     }
 
     pub fn mean_len(&self) -> f64 {
-        self.mean(|e| e.len as f64)
+        self.mean(|e| e.steps as f64)
     }
 }

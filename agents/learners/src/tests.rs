@@ -14,29 +14,48 @@ use bot_host_sdk::Rng;
 use serde_json::json;
 use tch::Device;
 
-use crate::run::{Ctx, Progress, build, save_checkpoint};
+use crate::algorithm::{ALGORITHMS, Algorithm, Setup};
+use crate::run::{Ctx, Learner, Progress, save_checkpoint};
 use crate::stats::EpisodeStats;
-use crate::{AgentOptions, Algo, load_agent_with};
+use crate::{AgentOptions, LearnError, load_agent_with};
+
+/// `algo`'s learner on the CPU, without an expert.
+fn build(
+    algo: &dyn Algorithm,
+    envs: Vec<Box<dyn VecEnv + Send>>,
+    spec: &bot_host_sdk::EnvSpec,
+    hyper: &serde_json::Map<String, serde_json::Value>,
+    seed: u64,
+) -> Result<Box<dyn Learner>, LearnError> {
+    algo.build(Setup {
+        envs,
+        spec,
+        hyper,
+        seed,
+        device: Device::Cpu,
+        expert: None,
+    })
+}
 
 /// Protects the checkpoint round trip of every algorithm: after some training, the agent
 /// loaded from the saved file takes exactly the greedy actions of the learner's own network,
 /// on many states with different masks.
 #[test]
 fn loaded_agents_act_like_the_learner_that_saved_them() {
-    for algo in Algo::ALL {
+    for algo in ALGORITHMS {
         let mut hyper = corridor::small_net();
-        let extra = match algo {
-            Algo::Dqn | Algo::Rainbow => {
+        let extra = match algo.name() {
+            "dqn" | "rainbow" => {
                 json!({"learning_starts": 32, "batch_size": 8, "buffer_size": 256})
             }
-            Algo::Ppo => json!({"num_steps": 8}),
-            Algo::Impala => json!({"unroll_length": 8}),
-            Algo::A2c => json!({}),
+            "ppo" => json!({"num_steps": 8}),
+            "impala" => json!({"unroll_length": 8}),
+            _ => json!({}), // a2c
         };
         hyper.extend(extra.as_object().unwrap().clone());
         let env = corridor::corridors(1, 4, false);
         let spec = env[0].spec().clone();
-        let mut learner = build(algo, env, &spec, &hyper, 1, Device::Cpu).unwrap();
+        let mut learner = build(algo, env, &spec, &hyper, 1).unwrap();
         let mut ctx = Ctx {
             env_steps: 0,
             updates: 0,
@@ -95,25 +114,26 @@ fn loaded_agents_act_like_the_learner_that_saved_them() {
 }
 
 /// The value each algorithm learns for the treadmill's one state after `steps` env steps.
-fn treadmill_value(algo: Algo, terminal: bool, steps: u64) -> f32 {
+fn treadmill_value(algo: &dyn Algorithm, terminal: bool, steps: u64) -> f32 {
     let mut hyper = corridor::small_net();
-    let extra = match algo {
-        Algo::Ppo => json!({"gamma": 0.8, "num_steps": 8, "learning_rate": 2.5e-3}),
-        Algo::A2c => json!({"gamma": 0.8, "learning_rate": 3e-3}),
-        Algo::Impala => json!({"discounting": 0.8, "unroll_length": 8, "batch_size": 4,
+    let extra = match algo.name() {
+        "ppo" => json!({"gamma": 0.8, "num_steps": 8, "learning_rate": 2.5e-3}),
+        "a2c" => json!({"gamma": 0.8, "learning_rate": 3e-3}),
+        "impala" => json!({"discounting": 0.8, "unroll_length": 8, "batch_size": 4,
                                "learning_rate": 2e-3}),
-        Algo::Dqn => json!({"gamma": 0.8, "learning_starts": 64, "buffer_size": 2000,
+        "dqn" => json!({"gamma": 0.8, "learning_starts": 64, "buffer_size": 2000,
                             "target_network_frequency": 50, "train_frequency": 1.0,
                             "learning_rate": 1e-3, "batch_size": 32}),
-        Algo::Rainbow => json!({"gamma": 0.8, "n_step": 2, "learning_starts": 64,
+        "rainbow" => json!({"gamma": 0.8, "n_step": 2, "learning_starts": 64,
                                 "buffer_size": 2000, "target_network_frequency": 50,
                                 "train_frequency": 2.0, "learning_rate": 2e-3, "batch_size": 32,
                                 "atoms": 21, "v_min": 0.0, "v_max": 8.0}),
+        other => panic!("no treadmill settings for {other}"),
     };
     hyper.extend(extra.as_object().unwrap().clone());
     let envs = treadmill::treadmills(1, 4, terminal);
     let spec = envs[0].spec().clone();
-    let mut learner = build(algo, envs, &spec, &hyper, 3, Device::Cpu).unwrap();
+    let mut learner = build(algo, envs, &spec, &hyper, 3).unwrap();
     let mut ctx = Ctx {
         env_steps: 0,
         updates: 0,
@@ -144,11 +164,15 @@ fn treadmill_value(algo: Algo, terminal: bool, steps: u64) -> f32 {
 /// learners did before, learns the second value for both.
 #[test]
 fn learners_bootstrap_across_truncation_but_not_termination() {
-    for algo in Algo::ALL {
+    for algo in ALGORITHMS {
         let t = std::time::Instant::now();
         // IMPALA's actors run ahead of its learner by a number of unrolls that depends on
         // thread timing; more steps let its value settle however busy the machine is.
-        let steps = if algo == Algo::Impala { 12_000 } else { 3_000 };
+        let steps = if algo.name() == "impala" {
+            12_000
+        } else {
+            3_000
+        };
         let truncated = treadmill_value(algo, false, steps);
         let terminated = treadmill_value(algo, true, steps);
         eprintln!(

@@ -1,10 +1,14 @@
 //! [`Versus`]: a two-host-slot [`VecEnv`] seen as a one-slot one, the second slot driven by a
 //! host [`Agent`] (random, a scripted bot, a frozen checkpoint). The learner sees only its own
 //! rows; the opponent acts on the same observations the env produced, before each step, and
-//! is reset with a fresh seed whenever its episode ends. This is how a learner trains or is
-//! evaluated against an opponent that the bridge itself does not provide.
+//! is reseeded from each episode's seed whenever one starts. This is how a learner trains or
+//! is evaluated against an opponent that the bridge itself does not provide. It is a wrapper
+//! on the one episode loop: the inner env plans, books and reports the episodes; `Versus`
+//! only renumbers the learner's rows (inner row `2e` is row `e`).
 
-use bot_host_policy::{Agent, Batch, FinalRows, Finals, PlanesRef, RowOutcome, VecEnv};
+use bot_host_policy::{
+    Agent, Batch, EpisodeRow, Episodes, FinalRows, Finals, PlanesRef, RowOutcome, Start, VecEnv,
+};
 use bot_host_sdk::spec::SlotDriver;
 use bot_host_sdk::{BridgeError, EnvSpec, rng::mix_seed};
 
@@ -14,8 +18,6 @@ pub struct Versus {
     opponent: Box<dyn Agent>,
     spec: EnvSpec,
     envs: usize,
-    seed: u64,
-    episodes: Vec<u64>,
     planes_u8: Vec<u8>,
     planes_f32: Vec<f32>,
     vector: Vec<f32>,
@@ -26,6 +28,11 @@ pub struct Versus {
     opponent_rows: Vec<usize>,
     /// The learner's rows among the inner env's final observations.
     finals: FinalRows,
+    /// The inner env's reports, restricted to the learner's rows and renumbered.
+    live_rows: Vec<usize>,
+    taken: Vec<i32>,
+    finished: Vec<EpisodeRow>,
+    started: Vec<Start>,
 }
 
 impl std::fmt::Debug for Versus {
@@ -60,13 +67,11 @@ impl Versus {
         let envs = env.rows() / 2;
         Ok(Versus {
             actions: vec![0; env.rows() * spec.action.len()],
-            opponent_rows: (0..envs).map(|e| 2 * e + 1).collect(),
-            episodes: vec![0; envs],
+            opponent_rows: Vec::with_capacity(envs),
             env,
             opponent,
             spec,
             envs,
-            seed: 0,
             planes_u8: Vec::new(),
             planes_f32: Vec::new(),
             vector: Vec::new(),
@@ -74,7 +79,23 @@ impl Versus {
             rewards: Vec::new(),
             costs: Vec::new(),
             finals: FinalRows::default(),
+            live_rows: Vec::with_capacity(envs),
+            taken: Vec::new(),
+            finished: Vec::new(),
+            started: Vec::new(),
         })
+    }
+
+    /// Reseed the opponent on the rows that began an episode, and note the rows still live.
+    fn turn_over(&mut self) {
+        for s in self.env.started() {
+            if s.row % 2 == 1 {
+                self.opponent.reset(s.row, mix_seed(s.seed ^ 1));
+            }
+        }
+        self.opponent_rows.clear();
+        self.opponent_rows
+            .extend(self.env.live_rows().iter().filter(|&&r| r % 2 == 1));
     }
 
     /// Copy the learner's rows (even rows of the inner env) out.
@@ -111,6 +132,43 @@ impl Versus {
                 }
             }
         }
+        let a = self.spec.action.len();
+        let taken = self.env.taken();
+        self.taken.clear();
+        for e in 0..self.envs {
+            self.taken
+                .extend_from_slice(&taken[2 * e * a..(2 * e + 1) * a]);
+        }
+        self.live_rows.clear();
+        self.live_rows.extend(
+            self.env
+                .live_rows()
+                .iter()
+                .filter(|&&r| r % 2 == 0)
+                .map(|r| r / 2),
+        );
+        self.finished.clear();
+        self.finished.extend(
+            self.env
+                .finished()
+                .iter()
+                .filter(|r| r.row % 2 == 0)
+                .map(|r| EpisodeRow {
+                    row: r.row / 2,
+                    ..r.clone()
+                }),
+        );
+        self.started.clear();
+        self.started.extend(
+            self.env
+                .started()
+                .iter()
+                .filter(|s| s.row % 2 == 0)
+                .map(|s| Start {
+                    row: s.row / 2,
+                    ..*s
+                }),
+        );
     }
 }
 
@@ -123,14 +181,9 @@ impl VecEnv for Versus {
         self.envs
     }
 
-    fn reset(&mut self, seed: u64) -> Result<(), BridgeError> {
-        self.env.reset(seed)?;
-        self.seed = seed;
-        for e in 0..self.envs {
-            self.episodes[e] = 0;
-            self.opponent
-                .reset(2 * e + 1, mix_seed(seed ^ mix_seed(e as u64)));
-        }
+    fn start(&mut self, plan: Episodes) -> Result<(), BridgeError> {
+        self.env.start(plan)?;
+        self.turn_over();
         self.gather();
         Ok(())
     }
@@ -143,14 +196,7 @@ impl VecEnv for Versus {
             self.actions[2 * e * a..(2 * e + 1) * a].copy_from_slice(&actions[e * a..(e + 1) * a]);
         }
         self.env.step(&self.actions)?;
-        for e in 0..self.envs {
-            let (t, u) = self.env.done(2 * e + 1);
-            if t || u {
-                self.episodes[e] += 1;
-                let s = mix_seed(self.seed ^ mix_seed(e as u64) ^ self.episodes[e]);
-                self.opponent.reset(2 * e + 1, s);
-            }
-        }
+        self.turn_over();
         self.gather();
         Ok(())
     }
@@ -169,6 +215,10 @@ impl VecEnv for Versus {
         }
     }
 
+    fn live_rows(&self) -> &[usize] {
+        &self.live_rows
+    }
+
     fn rewards(&self) -> &[f32] {
         &self.rewards
     }
@@ -183,6 +233,18 @@ impl VecEnv for Versus {
 
     fn outcome(&self, row: usize) -> RowOutcome {
         self.env.outcome(2 * row)
+    }
+
+    fn taken(&self) -> &[i32] {
+        &self.taken
+    }
+
+    fn finished(&self) -> &[EpisodeRow] {
+        &self.finished
+    }
+
+    fn started(&self) -> &[Start] {
+        &self.started
     }
 
     fn finals(&self) -> Option<Finals<'_>> {

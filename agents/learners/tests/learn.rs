@@ -3,12 +3,17 @@
 
 mod common;
 
-use bot_host_learners::{Algo, NoHooks, TrainConfig, evaluate, load_agent, train};
+use bot_host_learners::a2c::A2C;
+use bot_host_learners::dqn::DQN;
+use bot_host_learners::impala::IMPALA;
+use bot_host_learners::ppo::PPO;
+use bot_host_learners::rainbow::RAINBOW;
+use bot_host_learners::{Algorithm, NoHooks, TrainConfig, evaluate, load_agent, train};
 use bot_host_policy::{Random, VecEnv};
 use common::{corridor, corridors, small_net, tmp};
 use serde_json::json;
 
-fn learns(algo: Algo, steps: u64, extra: serde_json::Value, per_cell: bool) {
+fn learns(algo: &dyn Algorithm, steps: u64, extra: serde_json::Value, per_cell: bool) {
     let mut hyper = small_net();
     hyper.extend(extra.as_object().unwrap().clone());
     let cfg = TrainConfig {
@@ -49,7 +54,7 @@ fn learns(algo: Algo, steps: u64, extra: serde_json::Value, per_cell: bool) {
 #[test]
 fn ppo_learns_the_corridor() {
     learns(
-        Algo::Ppo,
+        &PPO,
         4000,
         json!({"num_steps": 16, "learning_rate": 2.5e-3}),
         false,
@@ -59,7 +64,7 @@ fn ppo_learns_the_corridor() {
 #[test]
 fn ppo_learns_the_corridor_with_per_cell_actions() {
     learns(
-        Algo::Ppo,
+        &PPO,
         4000,
         json!({"num_steps": 16, "learning_rate": 2.5e-3}),
         true,
@@ -68,25 +73,25 @@ fn ppo_learns_the_corridor_with_per_cell_actions() {
 
 #[test]
 fn a2c_learns_the_corridor() {
-    learns(Algo::A2c, 6000, json!({"learning_rate": 3e-3}), false);
+    learns(&A2C, 6000, json!({"learning_rate": 3e-3}), false);
 }
 
 #[test]
 fn dqn_learns_the_corridor() {
     let h = json!({"learning_starts": 500, "buffer_size": 5000, "target_network_frequency": 200,
                    "exploration_fraction": 0.5, "train_frequency": 1.0, "learning_rate": 1e-3});
-    learns(Algo::Dqn, 5000, h, false);
+    learns(&DQN, 5000, h, false);
 }
 
 #[test]
 fn rainbow_learns_the_corridor() {
     let h = json!({"learning_starts": 500, "buffer_size": 5000, "target_network_frequency": 200,
                    "train_frequency": 1.0, "learning_rate": 1e-3, "atoms": 11, "v_min": -1.0, "v_max": 1.0});
-    learns(Algo::Rainbow, 5000, h, false);
+    learns(&RAINBOW, 5000, h, false);
 }
 
 #[test]
 fn impala_learns_the_corridor() {
     let h = json!({"unroll_length": 16, "learning_rate": 2e-3, "entropy_cost": 0.01});
-    learns(Algo::Impala, 8000, h, false);
+    learns(&IMPALA, 8000, h, false);
 }

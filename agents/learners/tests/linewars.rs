@@ -3,7 +3,7 @@
 
 mod common;
 
-use bot_host_learners::{Algo, NoHooks, TrainConfig, Versus, evaluate, load_agent, train};
+use bot_host_learners::{ALGORITHMS, NoHooks, TrainConfig, Versus, evaluate, load_agent, train};
 use bot_host_policy::{DirectVecEnv, Random, VecEnv};
 use common::{small_net, tmp};
 use linewars::LineWars;
@@ -22,13 +22,13 @@ fn vs_random(n: usize) -> Box<dyn VecEnv + Send> {
 /// writes loads and plays whole games on the map.
 #[test]
 fn every_algorithm_trains_and_plays_on_deep_line_wars() {
-    for algo in Algo::ALL {
+    for algo in ALGORITHMS {
         let mut hyper = small_net();
-        let extra = match algo {
-            Algo::Ppo => json!({"num_steps": 16}),
-            Algo::Dqn | Algo::Rainbow => json!({"learning_starts": 64, "batch_size": 16}),
-            Algo::Impala => json!({"unroll_length": 16}),
-            Algo::A2c => json!({}),
+        let extra = match algo.name() {
+            "ppo" => json!({"num_steps": 16}),
+            "dqn" | "rainbow" => json!({"learning_starts": 64, "batch_size": 16}),
+            "impala" => json!({"unroll_length": 16}),
+            _ => json!({}), // a2c
         };
         hyper.extend(extra.as_object().unwrap().clone());
         let cfg = TrainConfig {
@@ -69,5 +69,5 @@ fn versus_shows_the_learner_only_its_own_rows() {
     let ev = evaluate(&mut random, v.as_mut(), 6, 4).unwrap();
     assert_eq!(ev.episodes, 6);
     assert_eq!(ev.wins + ev.losses + ev.draws, 6);
-    assert!(ev.mean_len > 10.0, "whole games were played");
+    assert!(ev.mean_len() > 10.0, "whole games were played");
 }

@@ -7,8 +7,12 @@ mod common;
 use std::cell::Cell;
 use std::path::Path;
 
+use bot_host_learners::a2c::A2C;
+use bot_host_learners::dqn::DQN;
+use bot_host_learners::ppo::PPO;
 use bot_host_learners::{
-    Algo, LearnError, NoHooks, Progress, TrainConfig, TrainHooks, evaluate, load_agent, train,
+    ALGORITHMS, Algorithm, LearnError, NoHooks, Progress, TrainConfig, TrainHooks, evaluate, find,
+    load_agent, train,
 };
 use bot_host_nn::checkpoint::Checkpoint;
 use bot_host_policy::{Agent, VecEnv};
@@ -35,18 +39,18 @@ fn cfg(steps: u64) -> TrainConfig {
     }
 }
 
-fn short(algo: Algo) -> serde_json::Value {
-    match algo {
-        Algo::Ppo => json!({"num_steps": 8}),
-        Algo::Dqn | Algo::Rainbow => {
+fn short(algo: &dyn Algorithm) -> serde_json::Value {
+    match algo.name() {
+        "ppo" => json!({"num_steps": 8}),
+        "dqn" | "rainbow" => {
             json!({"learning_starts": 64, "buffer_size": 500, "batch_size": 16})
         }
-        Algo::Impala => json!({"unroll_length": 8}),
-        Algo::A2c => json!({}),
+        "impala" => json!({"unroll_length": 8}),
+        _ => json!({}), // a2c
     }
 }
 
-fn cfg_for(algo: Algo, steps: u64) -> TrainConfig {
+fn cfg_for(algo: &dyn Algorithm, steps: u64) -> TrainConfig {
     let mut c = cfg(steps);
     c.hyper.extend(short(algo).as_object().unwrap().clone());
     c
@@ -59,10 +63,10 @@ fn cfg_for(algo: Algo, steps: u64) -> TrainConfig {
 fn a_run_writes_checkpoints_metrics_and_summary() {
     let _serial = serial();
     let dir = tmp("layout");
-    let mut c = cfg_for(Algo::Ppo, 512);
+    let mut c = cfg_for(&PPO, 512);
     c.checkpoint_every = 128;
     c.eval_every = 128;
-    let s = train(Algo::Ppo, corridors(2, 2, false), &c, &dir, &mut NoHooks).unwrap();
+    let s = train(&PPO, corridors(2, 2, false), &c, &dir, &mut NoHooks).unwrap();
     assert_eq!(s.last.env_steps, 512);
     for step in [128, 256, 384, 512] {
         assert!(
@@ -109,11 +113,11 @@ fn a_run_writes_checkpoints_metrics_and_summary() {
 fn resume_continues_from_the_newest_checkpoint() {
     let _serial = serial();
     let dir = tmp("resume");
-    let mut c = cfg_for(Algo::Dqn, 256);
+    let mut c = cfg_for(&DQN, 256);
     c.checkpoint_every = 128;
     c.eval_every = 64;
-    let first = train(Algo::Dqn, corridors(1, 4, false), &c, &dir, &mut NoHooks).unwrap();
-    let again = train(Algo::Dqn, corridors(1, 4, false), &c, &dir, &mut NoHooks).unwrap_err();
+    let first = train(&DQN, corridors(1, 4, false), &c, &dir, &mut NoHooks).unwrap();
+    let again = train(&DQN, corridors(1, 4, false), &c, &dir, &mut NoHooks).unwrap_err();
     assert!(
         again.to_string().contains("already holds a training run"),
         "{again}"
@@ -122,21 +126,14 @@ fn resume_continues_from_the_newest_checkpoint() {
         resume: true,
         ..c.clone()
     };
-    let e = train(
-        Algo::Ppo,
-        corridors(1, 4, false),
-        &wrong,
-        &dir,
-        &mut NoHooks,
-    )
-    .unwrap_err();
+    let e = train(&PPO, corridors(1, 4, false), &wrong, &dir, &mut NoHooks).unwrap_err();
     assert!(e.to_string().contains("not ppo"), "{e}");
     let more = TrainConfig {
         steps: 512,
         resume: true,
         ..c
     };
-    let s = train(Algo::Dqn, corridors(1, 4, false), &more, &dir, &mut NoHooks).unwrap();
+    let s = train(&DQN, corridors(1, 4, false), &more, &dir, &mut NoHooks).unwrap();
     assert_eq!(s.resumed_from, Some(256));
     assert_eq!(s.last.env_steps, 512);
     assert!(s.last.episodes > first.last.episodes && s.last.updates > first.last.updates);
@@ -170,9 +167,9 @@ impl TrainHooks for StopAfter {
 fn a_stop_request_saves_before_returning() {
     let _serial = serial();
     let dir = tmp("stop");
-    let c = cfg_for(Algo::A2c, 100_000);
+    let c = cfg_for(&A2C, 100_000);
     let s = train(
-        Algo::A2c,
+        &A2C,
         corridors(1, 4, false),
         &c,
         &dir,
@@ -189,7 +186,7 @@ fn a_stop_request_saves_before_returning() {
     let summary = std::fs::read_to_string(dir.join("summary.json")).unwrap();
     assert!(summary.contains("\"interrupted\": true"));
     let resumed = train(
-        Algo::A2c,
+        &A2C,
         corridors(1, 4, false),
         &TrainConfig {
             steps: 80,
@@ -212,7 +209,7 @@ fn bad_hyperparameters_and_algorithm_names_are_refused_by_name() {
     let dir = tmp("hyper");
     let mut c = cfg(64);
     c.hyper.insert("learnin_rate".into(), json!(0.1));
-    let e = train(Algo::Ppo, corridors(1, 2, false), &c, &dir, &mut NoHooks)
+    let e = train(&PPO, corridors(1, 2, false), &c, &dir, &mut NoHooks)
         .unwrap_err()
         .to_string();
     assert!(
@@ -221,17 +218,18 @@ fn bad_hyperparameters_and_algorithm_names_are_refused_by_name() {
     );
     let mut c = cfg(64);
     c.hyper.insert("num_steps".into(), json!("many"));
-    let e = train(Algo::Ppo, corridors(1, 2, false), &c, &dir, &mut NoHooks)
+    let e = train(&PPO, corridors(1, 2, false), &c, &dir, &mut NoHooks)
         .unwrap_err()
         .to_string();
     assert!(e.contains("`num_steps`"), "{e}");
-    let e = "sac".parse::<Algo>().unwrap_err().to_string();
+    let e = find(&ALGORITHMS, "sac").unwrap_err().to_string();
     assert!(
         e.contains("`sac`") && e.contains("ppo, a2c, dqn, rainbow, impala"),
         "{e}"
     );
-    for a in Algo::ALL {
-        assert_eq!(a.to_string().parse::<Algo>().unwrap(), a);
+    for a in ALGORITHMS {
+        let named = find(&ALGORITHMS, &a.name().to_uppercase()).unwrap();
+        assert_eq!(named.name(), a.name());
         assert!(a.default_hyper().get("net_hidden").is_some());
     }
     let _ = std::fs::remove_dir_all(&dir);
@@ -250,9 +248,9 @@ fn damaged_and_foreign_checkpoints_are_refused() {
     let _serial = serial();
     let dir = tmp("damaged");
     train(
-        Algo::Ppo,
+        &PPO,
         corridors(1, 2, false),
-        &cfg_for(Algo::Ppo, 64),
+        &cfg_for(&PPO, 64),
         &dir.join("run"),
         &mut NoHooks,
     )
@@ -315,7 +313,7 @@ impl DirectVecEnvLen {
 #[test]
 fn no_algorithm_ever_takes_a_masked_action() {
     let _serial = serial();
-    for algo in Algo::ALL {
+    for algo in ALGORITHMS {
         let dir = tmp(&format!("masked-{algo}"));
         let s = train(
             algo,
@@ -356,7 +354,7 @@ fn same_seed_same_weights_and_reloaded_agents_act_identically() {
     let _serial = serial();
     let dir = tmp("determinism");
     // IMPALA's actors run asynchronously by design, so it is left out.
-    for algo in [Algo::Ppo, Algo::A2c, Algo::Dqn, Algo::Rainbow] {
+    for algo in ALGORITHMS.into_iter().filter(|a| a.name() != "impala") {
         let (a, b) = (dir.join(format!("{algo}-a")), dir.join(format!("{algo}-b")));
         for d in [&a, &b] {
             let c = cfg_for(algo, 256);

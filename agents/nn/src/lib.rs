@@ -5,7 +5,8 @@
 //! conv encoder for planes, an MLP for the vector, global and per-cell (GridNet) heads, dueling,
 //! distributional and noisy Q heads ([`net`], [`noisy`]); masked categorical distributions
 //! ([`dist`]); optimisers whose state can be saved, with gradient-norm clipping ([`optim`]);
-//! target-network updates ([`target`]); GAE, n-step and V-trace returns ([`returns`]); uniform
+//! target-network updates ([`target`]); GAE and V-trace returns and C51's projection
+//! ([`returns`]); uniform
 //! and prioritised replay with n-step accumulation ([`replay`]); and checkpoints, safetensors
 //! with JSON metadata written atomically and validated on read ([`checkpoint`]).
 //!

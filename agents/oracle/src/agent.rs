@@ -79,7 +79,16 @@ pub fn load_agent(
 impl OracleAgent {
     pub fn load(path: &Path, spec: &EnvSpec, device: Device) -> Result<OracleAgent, LearnError> {
         let file = resolve_checkpoint(path)?;
-        let ckpt = Checkpoint::load(&file)?;
+        OracleAgent::from_checkpoint(&file, &Checkpoint::load(&file)?, spec, device)
+    }
+
+    /// The agent of `ckpt` (read from `file`).
+    pub fn from_checkpoint(
+        file: &Path,
+        ckpt: &Checkpoint,
+        spec: &EnvSpec,
+        device: Device,
+    ) -> Result<OracleAgent, LearnError> {
         if ckpt.meta.algorithm != ALGORITHM {
             return Err(LearnError::Run {
                 path: file.display().to_string(),
@@ -89,7 +98,7 @@ impl OracleAgent {
                 ),
             });
         }
-        ensure_trained_for(&ckpt, &file, spec)?;
+        ensure_trained_for(ckpt, file, spec)?;
         let stored = ckpt.meta.hyper.as_object().cloned().unwrap_or_default();
         let h = OracleHyper::from_overrides(&stored).map_err(|e| LearnError::Run {
             path: file.display().to_string(),
@@ -97,12 +106,12 @@ impl OracleAgent {
         })?;
         let vs = nn::VarStore::new(device);
         let wm = world_model(&vs, spec, &h)?;
-        let [_, swa_n, _] = counters(&ckpt)?;
+        let [_, swa_n, _] = counters(ckpt)?;
         let prefix = if h.swa_use && swa_n > 0 { "swa." } else { "" };
         ckpt.load_vars(&vs, prefix)?;
         let mut ens = Ensemble::new(spec, wm.feat_dim(), &h, device, false)?;
         for m in &mut ens.members {
-            m.restore(&ckpt)?;
+            m.restore(ckpt)?;
             m.set_eval();
         }
         Ok(OracleAgent {

@@ -1,4 +1,4 @@
-//! The ensemble as a whole (seed eq. 30, specs/oracle.md "Acting"): the five members built in
+//! The ensemble as a whole (seed eq. 30, docs/oracle.md "Acting"): the five members built in
 //! their fixed order, one decision for a batch of model states (Psi once, every member's
 //! utility and choice, the vote: all batched, one forward pass per network), and one training
 //! round in imagination (each member imagines its own rollouts from the same real starts).

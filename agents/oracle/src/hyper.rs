@@ -1,5 +1,5 @@
 //! Every hyperparameter of S-ORACLE with its default (seed paper Table B.18, restated in
-//! specs/oracle.md), merged from a run's JSON overrides with unknown keys refused by name.
+//! docs/oracle.md "Defaults"), merged from a run's JSON overrides with unknown keys refused by name.
 //!
 //! Width defaults are smaller than the paper's 1024 so that CI runs on a 2-core CPU; set
 //! `wm_width = 1024` for the paper's size. Values the paper does not give (codebook size,

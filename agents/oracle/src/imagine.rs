@@ -1,5 +1,5 @@
 //! Imagined rollouts, the "latent leaps" (seed section 5.4 and 5.5, eq. 23 and 28;
-//! specs/oracle.md "Reward the actors see"): from real posterior start states the prior is
+//! docs/oracle.md "Signals the actors see"): from real posterior start states the prior is
 //! rolled forward `latent_leaps` steps with the acting member's own actions.
 //!
 //! The reward of an imagined step is the risk-adjusted `R_oracle = R(z,a) - Var(R_hat(z,a)) +

@@ -1,4 +1,4 @@
-//! The S-ORACLE learner (seed section 5.6 and 6, specs/oracle.md "Training schemes") behind
+//! The S-ORACLE learner (seed section 5.6 and 6, docs/oracle.md "Training schemes") behind
 //! `bot_host_learners::Learner`, so it runs through `train_with` like every other algorithm.
 //!
 //! Scheme 1: every iteration collects `collect_steps` vector steps with the ensemble's vote
@@ -245,6 +245,11 @@ impl Oracle {
         for &r in &w.truncated_rows {
             self.terminals[r] = 0.0;
         }
+        // The expert's traces are what was played: a bridge bot standing in for the slot
+        // (`Delegate`) sent only a marker, and `taken` says what the bot chose.
+        if phase == 0 {
+            actions.copy_from_slice(&w.taken);
+        }
         self.replay.push(
             &self.prev_obs,
             &actions,
@@ -312,6 +317,11 @@ impl Oracle {
         let d = self.ens.decide(wm, &state, &t.mask, &self.h);
         belief.acted(wm, &d.actions, &idx);
         to_host(&d.actions).iter().map(|&a| a as i32).collect()
+    }
+
+    #[cfg(test)]
+    pub(crate) fn replay_for_tests(&self) -> &SeqReplay {
+        &self.replay
     }
 
     #[cfg(test)]

@@ -1,14 +1,15 @@
 //! S-ORACLE on tch: the safe model-based agent of the seed paper (sections 5 and 6;
-//! specs/oracle.md). A world model (LSTM RSSM with Gaussian prior and posterior, VQ latents,
+//! docs/oracle.md). A world model (LSTM RSSM with Gaussian prior and posterior, VQ latents,
 //! Gaussian observation decoder, Gaussian reward head whose variance is the risk, cost head
 //! for the distance to a positive end) learns from real sequences; five model-free members
 //! (A2C, DQN, Rainbow, IMPALA, PPO) learn on its imagined rollouts with the risk-adjusted
 //! reward; the agent acts by the majority vote of the members, each choosing by the risk-aware
 //! utility `U = rho (1 - Psi) + (1 - rho) pi`.
 //!
-//! It owns the algorithm, its training through `bot_host_learners::train_with` (same run
-//! folder, metrics.csv, summary.json, checkpoints and resume as every learner) and the agent
-//! that plays from its checkpoints. Like every learner it sees only an `EnvSpec` and batches:
+//! It owns the algorithm, its entry in the registry of algorithms ([`ORACLE`], an
+//! `bot_host_learners::Algorithm`), its training through `bot_host_learners::train_with_expert`
+//! (same run folder, metrics.csv, summary.json, checkpoints and resume as every learner) and
+//! the agent that plays from its checkpoints. Like every learner it sees only an `EnvSpec` and batches:
 //! it must never know which game it plays, and never link a bridge or the host.
 //!
 //! # Library API
@@ -24,6 +25,7 @@
 //! default_hyper() -> serde_json::Value           // every hyperparameter and its default
 //! OracleHyper::from_overrides(&Map) -> Result<OracleHyper, LearnError>
 //! ALGORITHM == "oracle"                          // the checkpoints' metadata `algorithm`
+//! ORACLE: OracleAlgorithm                        // impl bot_host_learners::Algorithm
 //! ```
 //!
 //! Which policy drives imagination: each member its own (see [`members`]); the vote drives
@@ -48,14 +50,15 @@ pub mod world_model;
 mod tests;
 
 use std::path::Path;
-use std::sync::Mutex;
 
 pub use agent::{OracleAgent, load_agent};
+use bot_host_learners::{AgentOptions, Algorithm, Learner, Setup};
 pub use bot_host_learners::{LearnError, TrainConfig, TrainHooks, TrainSummary};
+use bot_host_nn::Checkpoint;
 use bot_host_policy::{Agent, VecEnv};
 use bot_host_sdk::EnvSpec;
 pub use hyper::OracleHyper;
-use serde_json::{Map, Value};
+use serde_json::Value;
 use tch::Device;
 
 /// The name S-ORACLE's checkpoints carry in their metadata.
@@ -92,6 +95,55 @@ pub fn default_hyper() -> Value {
     serde_json::to_value(OracleHyper::default()).unwrap_or(Value::Null)
 }
 
+/// S-ORACLE in the registry of algorithms: it learns from an expert first (scheme 2) when
+/// given one, else concurrently (scheme 1); its agent plays by the vote, greedy already, so
+/// it ignores `AgentOptions`.
+#[derive(Debug, Clone, Copy)]
+pub struct OracleAlgorithm;
+
+/// S-ORACLE's registry entry.
+pub static ORACLE: OracleAlgorithm = OracleAlgorithm;
+
+impl Algorithm for OracleAlgorithm {
+    fn name(&self) -> &'static str {
+        ALGORITHM
+    }
+
+    fn title(&self) -> &'static str {
+        "S-ORACLE"
+    }
+
+    fn default_hyper(&self) -> Value {
+        default_hyper()
+    }
+
+    fn learns_from_expert(&self) -> bool {
+        true
+    }
+
+    fn build(&self, s: Setup<'_>) -> Result<Box<dyn Learner>, LearnError> {
+        let mode = match s.expert {
+            None => Mode::Concurrent,
+            Some(_) => Mode::Expert,
+        };
+        let o = learner::Oracle::new(s.envs, s.spec, s.hyper, s.seed, s.device, mode, s.expert)?;
+        Ok(Box::new(o))
+    }
+
+    fn load_agent(
+        &self,
+        file: &Path,
+        ckpt: &Checkpoint,
+        spec: &EnvSpec,
+        device: Device,
+        _: AgentOptions,
+    ) -> Result<Box<dyn Agent + Send>, LearnError> {
+        Ok(Box::new(OracleAgent::from_checkpoint(
+            file, ckpt, spec, device,
+        )?))
+    }
+}
+
 /// Train S-ORACLE on `envs` (one VecEnv per worker thread, one spec) into `out_dir`; the
 /// folder's contents are those of `bot_host_learners::train`.
 pub fn train(
@@ -101,23 +153,11 @@ pub fn train(
     out_dir: &Path,
     hooks: &mut dyn TrainHooks,
 ) -> Result<TrainSummary, LearnError> {
-    let (mode, expert) = match scheme {
-        Scheme::Concurrent => (Mode::Concurrent, None),
-        Scheme::Expert(a) => (Mode::Expert, Some(a)),
+    let expert = match scheme {
+        Scheme::Concurrent => None,
+        Scheme::Expert(a) => Some(a),
     };
-    let expert = Mutex::new(expert);
-    let build = |envs: Vec<Box<dyn VecEnv + Send>>,
-                 spec: &EnvSpec,
-                 hyper: &Map<String, Value>,
-                 seed: u64,
-                 device: Device|
-     -> Result<Box<dyn bot_host_learners::Learner>, LearnError> {
-        let e = expert.lock().ok().and_then(|mut g| g.take());
-        Ok(Box::new(learner::Oracle::new(
-            envs, spec, hyper, seed, device, mode, e,
-        )?))
-    };
-    bot_host_learners::train_with(ALGORITHM, &build, envs, cfg, out_dir, hooks)
+    bot_host_learners::train_with_expert(&ORACLE, envs, cfg, expert, out_dir, hooks)
 }
 
 /// Scheme 2 with `expert` (`train(.., Scheme::Expert(expert), ..)`).

@@ -113,6 +113,23 @@ impl SeqReplay {
     }
 
     /// Steps stored over all rows.
+    /// Row `row`'s stored steps, oldest first: (observation planes, action), for tests that
+    /// check what was recorded.
+    #[cfg(test)]
+    pub(crate) fn stored(&self, row: usize) -> Vec<(Vec<u8>, Vec<i32>)> {
+        let ring = &self.rings[row];
+        let (n, a) = (self.dims.plane_len(), self.action_len);
+        (0..ring.len)
+            .map(|k| {
+                let s = (ring.head + self.cap - ring.len + k) % self.cap;
+                (
+                    ring.obs.planes_u8[s * n..(s + 1) * n].to_vec(),
+                    ring.actions[s * a..(s + 1) * a].to_vec(),
+                )
+            })
+            .collect()
+    }
+
     pub fn len(&self) -> usize {
         self.rings.iter().map(|r| r.len).sum()
     }

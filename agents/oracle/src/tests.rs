@@ -29,7 +29,7 @@ fn hyper() -> OracleHyper {
 
 /// A replay filled with `steps` vector steps of uniformly random legal play on 4 corridors.
 fn random_replay(h: &OracleHyper, steps: usize) -> (SeqReplay, bot_host_sdk::EnvSpec) {
-    let mut env = corridor::Corridor::new(4, 7, 12);
+    let mut env = corridor::corridor(4, 7, 12, false);
     let spec = env.spec().clone();
     let dims = ObsDims::new(&spec);
     let mut r = SeqReplay::new(dims, 1, 4, h.buffer_size, h.seq_len + 1, 12);
@@ -188,7 +188,7 @@ fn loaded_agent_decides_like_the_learner_that_saved_it() {
     Checkpoint::save(&path, &meta("oracle"), &learner.state()).unwrap();
     let mut agent = load_agent(&path, &spec, Device::Cpu).unwrap();
 
-    let mut probe = corridor::Corridor::new(6, 7, 12);
+    let mut probe = corridor::corridor(6, 7, 12, false);
     let rows: Vec<usize> = (0..6).collect();
     rows.iter().for_each(|&r| agent.reset(r, r as u64));
     let mut belief = Belief::new(learner.model(), 6, Device::Cpu);
@@ -307,4 +307,44 @@ fn per_cell_actions_are_legal_and_train() {
         reward.is_finite() && losses.iter().all(|x| x.is_finite()),
         "{losses:?}"
     );
+}
+
+/// Protects scheme 2 with a bridge bot as the expert (ABI 2): the host slot delegates every
+/// decision to the bridge's `hug_left` bot, and the traces the world model learns from hold
+/// the actions that bot played (reported by the bridge in `taken`), never the delegation
+/// marker the host sent.
+#[test]
+fn scheme2_records_the_actions_the_bridge_bot_played() {
+    let _g = seeded(4);
+    let env = corridor::corridor(2, 7, 12, true);
+    let spec = env.spec().clone();
+    let envs: Vec<Box<dyn VecEnv + Send>> = vec![Box::new(env)];
+    let expert = Box::new(bot_host_policy::Delegate::new("hug_left"));
+    let mut o = Oracle::new(
+        envs,
+        &spec,
+        &corridor::small(),
+        1,
+        Device::Cpu,
+        Mode::Expert,
+        Some(expert),
+    )
+    .unwrap();
+    let mut c = ctx(10_000);
+    for _ in 0..30 {
+        o.iterate(&mut c).unwrap();
+    }
+    assert!(c.env_steps >= 30, "{} env steps", c.env_steps);
+    let mut checked = 0;
+    for row in 0..2 {
+        for (planes, action) in o.replay_for_tests().stored(row) {
+            let pos = planes
+                .iter()
+                .position(|&p| p == 1)
+                .expect("one-hot position");
+            assert_eq!(action, [corridor::hug_left(pos)], "row {row} at cell {pos}");
+            checked += 1;
+        }
+    }
+    assert!(checked >= 30, "{checked} recorded steps");
 }

@@ -1,4 +1,4 @@
-//! Risk-aware action choice (seed eq. 20 to 22 and 30; specs/oracle.md "Acting"): the
+//! Risk-aware action choice (seed eq. 20 to 22 and 30; docs/oracle.md "Acting"): the
 //! risk-directed exploration signal `Psi(s,a) = w H - (1-w) E[R(s,a)] / max_a |E[R(s,a)]|`, the
 //! utility `U(s,a) = rho (1 - Psi(s,a)) + (1 - rho) pi(a|s)`, each member's choice by `U`, and
 //! the majority vote of the five members.

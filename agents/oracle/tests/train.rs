@@ -70,9 +70,9 @@ fn trained_oracle_beats_random_on_the_corridor() {
     assert_eq!(s.algorithm, "oracle");
     let spec = common::spec(7, 12);
     let mut agent = load_agent(&dir, &spec, Device::Cpu).unwrap();
-    let mut env = common::Corridor::new(8, 7, 12);
+    let mut env = common::corridor(8, 7, 12, false);
     let got = evaluate(agent.as_mut(), &mut env, 20, 3).unwrap();
-    let mut env = common::Corridor::new(8, 7, 12);
+    let mut env = common::corridor(8, 7, 12, false);
     let random = evaluate(&mut Random::new(), &mut env, 20, 3).unwrap();
     eprintln!("oracle {got:?}\nrandom {random:?}");
     assert!(
@@ -112,7 +112,7 @@ fn scheme2_runs_its_phases_and_writes_the_run_folder() {
     assert!(dir.join("final.safetensors").is_file() && dir.join("summary.json").is_file());
     let spec = common::spec(7, 12);
     let mut agent = load_agent(&dir, &spec, Device::Cpu).unwrap();
-    let mut env = common::Corridor::new(4, 7, 12);
+    let mut env = common::corridor(4, 7, 12, false);
     let e = evaluate(agent.as_mut(), &mut env, 4, 1).unwrap();
     assert_eq!(e.episodes, 4);
     std::fs::remove_dir_all(&dir).unwrap();

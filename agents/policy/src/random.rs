@@ -52,28 +52,7 @@ impl Uniform {
     }
 }
 
-/// Fill `out` (one value per component) with uniformly drawn legal values of `mask`.
-/// A component with no legal value gets 0, which the bridge then refuses or ignores.
-pub fn sample_legal(nvec: &[u32], mask: &[u8], rng: &mut Rng, out: &mut [i32]) {
-    let mut offset = 0;
-    for (i, slot) in out.iter_mut().enumerate() {
-        let n = nvec[i % nvec.len()] as usize;
-        let logits = &mask[offset..offset + n];
-        offset += n;
-        let legal = logits.iter().filter(|&&m| m != 0).count();
-        *slot = if legal == 0 {
-            0
-        } else {
-            let k = rng.below(legal);
-            logits
-                .iter()
-                .enumerate()
-                .filter(|(_, m)| **m != 0)
-                .nth(k)
-                .map_or(0, |(v, _)| v as i32)
-        };
-    }
-}
+pub use bot_host_sdk::rng::sample_legal;
 
 impl Agent for Random {
     fn name(&self) -> &str {

@@ -6,7 +6,7 @@
 
 use bot_host_nn::checkpoint::{Checkpoint, var_tensors};
 use bot_host_nn::dist::MaskedCategorical;
-use bot_host_nn::{ActorCritic, NetConfig, NnError, Optimizer, target};
+use bot_host_nn::{ActorCritic, NetConfig, NnError, Optimizer, returns, target};
 use bot_host_sdk::EnvSpec;
 use tch::{Kind, Tensor, nn};
 
@@ -107,46 +107,6 @@ impl AcMember {
     }
 }
 
-/// GAE over `[H, N]` rewards and discounts with values `[H+1, N]`: `(advantages, returns)`.
-pub fn gae(rewards: &Tensor, discounts: &Tensor, values: &Tensor, lambda: f64) -> (Tensor, Tensor) {
-    let hz = rewards.size()[0];
-    let mut adv = Vec::with_capacity(hz as usize);
-    let mut last = values.get(0).zeros_like();
-    for k in (0..hz).rev() {
-        let d = discounts.get(k);
-        let delta = rewards.get(k) + &d * values.get(k + 1) - values.get(k);
-        last = delta + d * lambda * &last;
-        adv.push(last.shallow_clone());
-    }
-    adv.reverse();
-    let adv = Tensor::stack(&adv, 0);
-    let ret = &adv + values.narrow(0, 0, hz);
-    (adv, ret)
-}
-
-/// V-trace targets (rho_bar = c_bar = 1): `(vs [H, N], pg_advantages [H, N])`.
-pub fn vtrace(
-    log_rhos: &Tensor,
-    rewards: &Tensor,
-    discounts: &Tensor,
-    values: &Tensor,
-) -> (Tensor, Tensor) {
-    let hz = rewards.size()[0];
-    let rho = log_rhos.exp().clamp_max(1.0);
-    let mut acc = values.get(0).zeros_like();
-    let mut vs: Vec<Tensor> = (0..=hz).map(|_| values.get(hz)).collect();
-    for k in (0..hz).rev() {
-        let d = discounts.get(k);
-        let delta = rho.get(k) * (rewards.get(k) + &d * values.get(k + 1) - values.get(k));
-        acc = delta + d * rho.get(k) * &acc;
-        vs[k as usize] = &acc + values.get(k);
-    }
-    let vs_t = Tensor::stack(&vs, 0);
-    let next = vs_t.narrow(0, 1, hz);
-    let pg = rho * (rewards + discounts * next - values.narrow(0, 0, hz));
-    (vs_t.narrow(0, 0, hz), pg)
-}
-
 impl Member for AcMember {
     fn name(&self) -> &'static str {
         self.name
@@ -182,7 +142,7 @@ impl Member for AcMember {
             } else {
                 1.0
             };
-            gae(&t.rewards, &t.discounts, &v, lambda)
+            returns::gae_tensors(&t.rewards, &t.discounts, &v, lambda as f32)
         };
         for _ in 0..epochs {
             let (logp, ent, v) = self.evaluate(t);
@@ -198,14 +158,14 @@ impl Member for AcMember {
                     (-s, (&ret0 - &v_now).square())
                 }
                 AcKind::Impala => {
-                    let (vs, pg_adv) = tch::no_grad(|| {
-                        vtrace(
-                            &(logp.detach() - &t.behaviour_logp),
-                            &t.rewards,
-                            &t.discounts,
-                            &v.detach(),
-                        )
-                    });
+                    let (vs, pg_adv) = returns::vtrace_tensors(
+                        &(logp.detach() - &t.behaviour_logp),
+                        &t.discounts,
+                        &t.rewards,
+                        &v.detach(),
+                        1.0,
+                        1.0,
+                    );
                     (-(pg_adv * &logp), (vs - &v_now).square())
                 }
             };

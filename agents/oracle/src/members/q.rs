@@ -8,7 +8,7 @@
 
 use bot_host_nn::checkpoint::{Checkpoint, var_tensors};
 use bot_host_nn::dist::{MaskedCategorical, branch_argmax, branch_offsets};
-use bot_host_nn::{NnError, Optimizer, QConfig, QNetwork, target};
+use bot_host_nn::{NnError, Optimizer, QConfig, QNetwork, returns, target};
 use bot_host_sdk::EnvSpec;
 use tch::{Kind, Tensor, nn};
 
@@ -32,32 +32,6 @@ pub struct QMember {
     opt: Option<Optimizer>,
     updates: u64,
     h: OracleHyper,
-}
-
-/// C51's projection (Bellemare et al. 2017, Algorithm 1) of `p` `[B, K, atoms]` moved to
-/// `r + d z` (`r`, `d` `[B]`), clamped to the support and split between the two nearest atoms;
-/// a target landing on an atom keeps all its mass there.
-pub fn project(p: &Tensor, r: &Tensor, d: &Tensor, v_min: f64, v_max: f64) -> Tensor {
-    let s = p.size();
-    let (b, k, atoms) = (s[0], s[1], s[2]);
-    let dev = p.device();
-    let z = Tensor::linspace(v_min, v_max, atoms, (Kind::Float, dev));
-    let tz = (r.unsqueeze(1) + d.unsqueeze(1) * z.unsqueeze(0)).clamp(v_min, v_max);
-    let pos = ((tz - v_min) / ((v_max - v_min) / (atoms - 1) as f64))
-        .clamp(0.0, (atoms - 1) as f64)
-        .unsqueeze(1)
-        .expand([b, k, atoms], false);
-    let l = pos.floor();
-    let u = pos.ceil();
-    let wl = (&u - &pos) + l.eq_tensor(&u).to_kind(Kind::Float);
-    let wu = &pos - &l;
-    let base = (Tensor::arange(b * k, (Kind::Int64, dev)) * atoms).view([b, k, 1]);
-    let mut m = Tensor::zeros([b * k * atoms], (Kind::Float, dev));
-    let li = (l.to_kind(Kind::Int64) + &base).view([-1]);
-    let ui = (u.to_kind(Kind::Int64) + &base).view([-1]);
-    let _ = m.index_add_(0, &li, &(p * wl).view([-1]));
-    let _ = m.index_add_(0, &ui, &(p * wu).view([-1]));
-    m.view([b, k, atoms])
 }
 
 impl QMember {
@@ -196,7 +170,7 @@ impl Member for QMember {
                         .softmax(-1, Kind::Float),
                     &ni,
                 );
-                project(&pt, &rn, &dn, self.h.v_min, self.h.v_max)
+                returns::c51_project(&pt, &rn, &dn, self.h.v_min, self.h.v_max)
             });
             -(m * log_p)
                 .sum_dim_intlist(-1, false, Kind::Float)

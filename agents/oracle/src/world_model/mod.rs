@@ -1,4 +1,4 @@
-//! The S-ORACLE world model (seed section 5.2 to 5.4, specs/oracle.md "World model"): an LSTM
+//! The S-ORACLE world model (seed section 5.2 to 5.4, docs/oracle.md "World model"): an LSTM
 //! recurrent state-space model with Gaussian prior and posterior, a VQ codebook over the
 //! latent, a Gaussian observation decoder, a Gaussian reward head whose variance is the risk
 //! signal, a cost head (normalised steps to the positive terminal state, trained on stopped

@@ -1,4 +1,4 @@
-//! Training the world model (seed eq. 26, 27, 29, 31; specs/oracle.md "Loss"). The sequence
+//! Training the world model (seed eq. 26, 27, 29, 31; docs/oracle.md "World model"). The sequence
 //! loss is `L = L_obs + reward_scale (L_rew + L_done) + kl_scale max(KL, free_nats) +
 //! vq_scale L_vq + cost_scale L_cost + L_legal` (the mask head's, ours), the negative ELBO form of `L_obs + gamma L_SSM` with
 //! Dreamer v1's free nats on the batch-mean KL. The optimiser around it: AdamW (Adam with

@@ -1,29 +1,35 @@
-//! A tiny game for S-ORACLE's tests, written directly as a `VecEnv`: a corridor of `len`
-//! cells. Every row starts at the left end and wins by reaching the right end within
-//! `max_steps` steps (reward +1 on that step), else loses. Actions (one Discrete(3)): 0 left
-//! (illegal at the left end; costs 1), 1 right, 2 never legal. Stepping with an illegal value
-//! panics, so an agent that ever picks a masked action fails its test. Observation: a one-hot
-//! position plane `[1, 1, len]` (u8) and the elapsed fraction of `max_steps`. Random play rarely
-//! wins (a reflected random walk), the best play takes `len - 1` steps.
+//! A tiny game for S-ORACLE's tests, written as an in-process bridge and stepped through the
+//! one vector env (`DirectVecEnv`): a corridor of `len` cells. Every row starts at the left end
+//! and wins by reaching the right end within `max_steps` steps (reward +1 on that step), else
+//! the episode ends undecided (a draw). Actions (one Discrete(3)): 0 left (illegal at the left end; costs 1), 1 right, 2 never
+//! legal; the SDK refuses an out-of-range value and this bridge refuses a masked one, so an
+//! agent that ever picks one fails its test. Observation: a one-hot position plane
+//! `[1, 1, len]` (u8) and the elapsed fraction of `max_steps`. Random play rarely wins (a
+//! reflected random walk), the best play takes `len - 1` steps. Its one bot, `hug_left`, steps
+//! left whenever it may (the worst legal play, unmistakable in a trace).
 #![allow(dead_code)]
 
-use bot_host_policy::{Batch, PlanesRef, RowOutcome, VecEnv};
-use bot_host_sdk::BridgeError;
+use bot_host_policy::{DirectVecEnv, VecEnv};
+use bot_host_sdk::options::{Kind, OptionDef, Options};
 use bot_host_sdk::spec::*;
+use bot_host_sdk::{ACTION_DELEGATE, Bridge, BridgeError, Config, Describe, EnvOut, Planes};
 
-pub struct Corridor {
+/// The corridor as a vector env of `envs` rows.
+pub type Corridor = DirectVecEnv<CorridorGame>;
+
+const OPTIONS: &[OptionDef] = &[
+    OptionDef::new("len", Kind::int(7, 2, 64), "cells of the corridor"),
+    OptionDef::new("max_steps", Kind::int(12, 1, 10_000), "steps before a loss"),
+];
+
+pub struct CorridorGame {
     spec: EnvSpec,
     len: usize,
     max_steps: u32,
+    /// Whether the host slot may delegate to `hug_left`.
+    stand_in: bool,
     pos: Vec<usize>,
     t: Vec<u32>,
-    planes: Vec<u8>,
-    vector: Vec<f32>,
-    mask: Vec<u8>,
-    reward: Vec<f32>,
-    cost: Vec<f32>,
-    done: Vec<bool>,
-    won: Vec<bool>,
 }
 
 pub fn spec(len: usize, max_steps: u32) -> EnvSpec {
@@ -53,127 +59,127 @@ pub fn spec(len: usize, max_steps: u32) -> EnvSpec {
             cells: 1,
             names: vec![],
         },
-        max_events_per_step: 0,
+        max_events_per_step: 1,
         max_episode_steps: Some(u64::from(max_steps)),
         render: None,
     }
 }
 
-impl Corridor {
-    pub fn new(envs: usize, len: usize, max_steps: u32) -> Corridor {
-        let mut c = Corridor {
-            spec: spec(len, max_steps),
-            len,
-            max_steps,
-            pos: vec![0; envs],
-            t: vec![0; envs],
-            planes: vec![0; envs * len],
-            vector: vec![0.0; envs],
-            mask: vec![0; envs * 3],
-            reward: vec![0.0; envs],
-            cost: vec![0.0; envs],
-            done: vec![false; envs],
-            won: vec![false; envs],
-        };
-        (0..envs).for_each(|e| c.observe(e));
-        c
-    }
+/// `hug_left`'s choice at position `pos`.
+pub fn hug_left(pos: usize) -> i32 {
+    if pos > 0 { 0 } else { 1 }
+}
 
-    fn observe(&mut self, e: usize) {
-        let l = self.len;
-        self.planes[e * l..(e + 1) * l].fill(0);
-        self.planes[e * l + self.pos[e]] = 1;
-        self.vector[e] = self.t[e] as f32 / self.max_steps as f32;
-        self.mask[e * 3] = u8::from(self.pos[e] > 0);
-        self.mask[e * 3 + 1] = 1;
-        self.mask[e * 3 + 2] = 0;
+impl CorridorGame {
+    fn observe(&self, e: usize, out: &mut EnvOut<'_>) {
+        let Planes::U8(planes) = &mut out.planes else {
+            unreachable!("u8 planes");
+        };
+        planes.fill(0);
+        planes[self.pos[e]] = 1;
+        out.vector[0] = self.t[e] as f32 / self.max_steps as f32;
+        out.mask.copy_from_slice(&[u8::from(self.pos[e] > 0), 1, 0]);
     }
 }
 
-impl VecEnv for Corridor {
+impl Bridge for CorridorGame {
+    fn describe() -> Describe {
+        Describe {
+            name: "oracle-corridor".into(),
+            version: "1".into(),
+            description: "a corridor to walk to its right end".into(),
+            bots: vec!["hug_left".into()],
+            best: "hug_left".into(),
+            maps: vec![],
+            options: bot_host_sdk::options::describe(OPTIONS),
+        }
+    }
+
+    fn create(config: &Config, num_envs: usize) -> Result<Self, BridgeError> {
+        let o = Options::parse(OPTIONS, config)?;
+        let (len, max_steps) = (o.int("len") as usize, o.int("max_steps") as u32);
+        Ok(CorridorGame {
+            spec: spec(len, max_steps),
+            len,
+            max_steps,
+            stand_in: config.stand_in(0).is_some(),
+            pos: vec![0; num_envs],
+            t: vec![0; num_envs],
+        })
+    }
+
     fn spec(&self) -> &EnvSpec {
         &self.spec
     }
 
-    fn rows(&self) -> usize {
-        self.pos.len()
-    }
-
-    fn reset(&mut self, _seed: u64) -> Result<(), BridgeError> {
-        for e in 0..self.rows() {
-            self.pos[e] = 0;
-            self.t[e] = 0;
-            self.done[e] = false;
-            self.observe(e);
-        }
+    fn reset(&mut self, env: usize, _seed: u64, out: &mut EnvOut<'_>) -> Result<(), BridgeError> {
+        self.pos[env] = 0;
+        self.t[env] = 0;
+        self.observe(env, out);
         Ok(())
     }
 
-    fn step(&mut self, actions: &[i32]) -> Result<(), BridgeError> {
-        for (e, &a) in actions.iter().enumerate().take(self.rows()) {
-            assert!(
-                self.mask[e * 3 + a as usize] == 1,
-                "row {e}: action {a} is masked at position {}",
-                self.pos[e]
-            );
-            self.cost[e] = 0.0;
-            self.reward[e] = 0.0;
-            if a == 0 {
-                self.pos[e] -= 1;
-                self.cost[e] = 1.0;
-            } else {
-                self.pos[e] += 1;
-            }
-            self.t[e] += 1;
-            let won = self.pos[e] == self.len - 1;
-            self.won[e] = won;
-            self.done[e] = won || self.t[e] >= self.max_steps;
-            if won {
-                self.reward[e] = 1.0;
-            }
-            if self.done[e] {
-                self.pos[e] = 0;
-                self.t[e] = 0;
-            }
-            self.observe(e);
+    fn step(&mut self, e: usize, actions: &[i32], out: &mut EnvOut<'_>) -> Result<(), BridgeError> {
+        let mut a = actions[0];
+        if a == ACTION_DELEGATE && self.stand_in {
+            a = hug_left(self.pos[e]);
+            out.taken(0)[0] = a;
         }
+        if a == 0 && self.pos[e] == 0 {
+            return Err(BridgeError::new(format!(
+                "env {e}: action 0 (left) is masked at the left end"
+            )));
+        }
+        if a == 0 {
+            self.pos[e] -= 1;
+            out.cost[0] = 1.0;
+        } else {
+            self.pos[e] += 1;
+        }
+        self.t[e] += 1;
+        let won = self.pos[e] == self.len - 1;
+        if won {
+            out.reward[0] = 1.0;
+            out.events.push(bot_host_sdk::Event {
+                kind: bot_host_sdk::event_kind::GAME_OVER,
+                player: 0,
+                ..Default::default()
+            });
+        } else if self.t[e] >= self.max_steps {
+            out.events.push(bot_host_sdk::Event {
+                kind: bot_host_sdk::event_kind::GAME_OVER,
+                player: -1,
+                ..Default::default()
+            });
+        }
+        out.set_terminated(won || self.t[e] >= self.max_steps);
+        self.observe(e, out);
         Ok(())
     }
+}
 
-    fn batch(&self) -> Batch<'_> {
-        Batch {
-            spec: &self.spec,
-            planes: PlanesRef::U8(&self.planes),
-            vector: &self.vector,
-            mask: &self.mask,
-        }
+/// `envs` corridors of `len` cells as one vector env, already reset (optionally with
+/// `hug_left` standing in for the walker).
+pub fn corridor(envs: usize, len: usize, max_steps: u32, stand_in: bool) -> Corridor {
+    let mut config = serde_json::json!({
+        "players": ["host"],
+        "auto_reset": false,
+        "options": { "len": len, "max_steps": max_steps },
+    });
+    if stand_in {
+        config["stand_ins"] = serde_json::json!(["hug_left"]);
     }
-
-    fn rewards(&self) -> &[f32] {
-        &self.reward
-    }
-
-    fn costs(&self) -> &[f32] {
-        &self.cost
-    }
-
-    fn done(&self, row: usize) -> (bool, bool) {
-        (self.done[row], false)
-    }
-
-    fn outcome(&self, row: usize) -> RowOutcome {
-        match (self.done[row], self.won[row]) {
-            (false, _) => RowOutcome::Running,
-            (true, true) => RowOutcome::Win,
-            (true, false) => RowOutcome::Loss,
-        }
-    }
+    let pool = bot_host_sdk::DirectPool::<CorridorGame>::new(&config.to_string(), envs)
+        .expect("the corridor's config is valid");
+    let mut env = bot_host_policy::PoolEnv::over(pool);
+    env.reset(0).expect("the corridor resets");
+    env
 }
 
 /// `workers` boxed corridors of `envs` rows each.
 pub fn corridors(workers: usize, envs: usize, len: usize) -> Vec<Box<dyn VecEnv + Send>> {
     (0..workers)
-        .map(|_| Box::new(Corridor::new(envs, len, 12)) as Box<dyn VecEnv + Send>)
+        .map(|_| Box::new(corridor(envs, len, 12, false)) as Box<dyn VecEnv + Send>)
         .collect()
 }
 
