@@ -1,4 +1,4 @@
-//! The command line. Its shapes are a contract users and tests rely on (DESIGN.md, "CLI").
+//! The command line. Its shapes are a contract users and tests rely on (docs/design.md §5).
 
 use std::path::PathBuf;
 
@@ -38,8 +38,9 @@ impl Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Plugins found (name, version, ABI, path), agents, the torch backend.
-    List,
+    /// Plugins found (name, version, ABI, path), agents, the torch backend; with --plugin, that
+    /// bridge's agents and options table.
+    List(ListArgs),
     /// Conformance and determinism of a bridge (every plugin found when --plugin is left out).
     Check(CheckArgs),
     /// Play episodes of agent against opponent and print a results table.
@@ -162,7 +163,7 @@ pub struct GameArgs {
     #[arg(long = "option", value_name = "KEY=VALUE", value_parser = parse_option)]
     pub options: Vec<(String, serde_json::Value)>,
 
-    /// A Lua scenario: a file, or NAME for scenarios/<bridge>/NAME.lua.
+    /// A Lua scenario: a file, or NAME for scenarios/BRIDGE/NAME.lua.
     #[arg(long, value_name = "S")]
     pub scenario: Option<PathBuf>,
 
@@ -277,9 +278,9 @@ pub struct PlayArgs {
     #[arg(long, value_name = "B")]
     pub opponent: Option<String>,
 
-    /// The agent's player slot (0 = first player).
-    #[arg(long, default_value_t = 0, value_name = "N")]
-    pub seat: usize,
+    /// The agent's player slot (0 = first player; default 0, or the scenario's seat).
+    #[arg(long, value_name = "N")]
+    pub seat: Option<usize>,
 
     /// Checkpoint agents act greedily: the most likely legal action (policy-gradient
     /// learners) or epsilon 0 (DQN, Rainbow), instead of sampling.
@@ -308,6 +309,13 @@ pub struct PlayArgs {
     /// Also write one CSV row per episode to FILE.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct ListArgs {
+    /// Show one plugin in full: its agents (bridge or host) and its options with defaults.
+    #[arg(long, value_name = "P")]
+    pub plugin: Option<String>,
 }
 
 #[derive(Debug, Clone, Args)]

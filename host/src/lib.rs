@@ -5,11 +5,12 @@
 //! never link a bridge (bridges are only ever opened through `plugin`), and it must never put
 //! JSON or allocation on the per-step path: pools step into buffers allocated once.
 
+pub mod best;
 pub mod cli;
 pub mod commands;
+pub mod learned;
 pub mod lineup;
 pub mod plugin;
 pub mod report;
 pub mod runner;
 pub mod scenario;
-pub mod vec_env;

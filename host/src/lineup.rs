@@ -4,8 +4,8 @@
 use std::sync::Arc;
 
 use anyhow::{Context, bail};
-use bot_host_policy::{Agent, Random, Uniform};
-use bot_host_sdk::{EnvSpec, PlayerSlot};
+use bot_host_policy::{Agent, Delegate, Random, Uniform};
+use bot_host_sdk::{EnvSpec, PlayerSlot, RawPool};
 
 use crate::plugin::{Plugin, Pool};
 
@@ -43,10 +43,33 @@ pub struct Lineup {
     pub greedy: bool,
 }
 
-/// Resolve one `--agent`/`--opponent` value. Bridge bots win over host agents of the same name,
-/// so a bridge's native `random` is used where it exists.
+/// Resolve one `--agent`/`--opponent` value.
+///
+/// `host:NAME` and `bridge:NAME` say which kind of agent is meant. A bare name that is both a
+/// bot of the bridge and a host agent (`random` on most bridges) is always the bridge's bot;
+/// `list` marks such names, and the results header shows which one played. `best` is the
+/// bridge's `describe().best`.
 pub fn resolve(plugin: &Plugin, name: &str) -> anyhow::Result<SlotAgent> {
     let d = plugin.describe();
+    if let Some(host) = name.strip_prefix("host:") {
+        if HOST_AGENTS.contains(&host) {
+            return Ok(SlotAgent::Host(host.to_owned()));
+        }
+        bail!(
+            "unknown host agent `{host}`; the host's agents are {}",
+            HOST_AGENTS.join(", ")
+        );
+    }
+    if let Some(bot) = name.strip_prefix("bridge:") {
+        if d.bots.iter().any(|b| b == bot) {
+            return Ok(SlotAgent::Bridge(bot.to_owned()));
+        }
+        bail!(
+            "`{}` has no bot `{bot}`; its bots are {}",
+            d.name,
+            d.bots.join(", ")
+        );
+    }
     let name = if name == "best" {
         d.best.as_str()
     } else {
@@ -68,13 +91,37 @@ pub fn resolve(plugin: &Plugin, name: &str) -> anyhow::Result<SlotAgent> {
     )
 }
 
-fn known(plugin: &Plugin) -> String {
+/// Every agent name `--agent` takes for `plugin`, each with who provides it.
+pub fn known(plugin: &Plugin) -> String {
     let d = plugin.describe();
-    let mut names: Vec<String> = d.bots.clone();
-    names.extend(HOST_AGENTS.iter().map(|s| (*s).to_owned()));
-    names.sort();
-    names.dedup();
-    format!("{}, best (= {})", names.join(", "), d.best)
+    let mut names: Vec<String> = d.bots.iter().map(|b| format!("{b} (bridge)")).collect();
+    names.extend(
+        HOST_AGENTS
+            .iter()
+            .filter(|h| !d.bots.iter().any(|b| b == *h))
+            .map(|h| format!("{h} (host)")),
+    );
+    names.extend(
+        HOST_AGENTS
+            .iter()
+            .filter(|h| d.bots.iter().any(|b| b == *h))
+            .map(|h| format!("host:{h}")),
+    );
+    let best = match crate::best::shipped(&d.name) {
+        Some(_) => format!(
+            "best (= the checkpoint shipped for {} under its default rules, else {})",
+            d.name, d.best
+        ),
+        None => format!("best (= {})", d.best),
+    };
+    format!("{}, {best}", names.join(", "))
+}
+
+/// The spec of the plugin's default line-up with `options` (probed with a one-env pool).
+pub fn probe_spec(plugin: &Arc<Plugin>, options: &serde_json::Value) -> anyhow::Result<EnvSpec> {
+    let config = serde_json::json!({ "options": options });
+    let pool = Pool::create(plugin, &config, 1)?;
+    Ok(RawPool::spec(&pool).clone())
 }
 
 /// The player slots of the plugin's default line-up (probed with a one-env pool).
@@ -82,9 +129,7 @@ pub fn default_players(
     plugin: &Arc<Plugin>,
     options: &serde_json::Value,
 ) -> anyhow::Result<Vec<PlayerSlot>> {
-    let config = serde_json::json!({ "options": options });
-    let pool = Pool::create(plugin, &config, 1)?;
-    Ok(pool.spec().players.clone())
+    Ok(probe_spec(plugin, options)?.players)
 }
 
 /// Number of player slots in the plugin's default line-up.
@@ -92,15 +137,28 @@ pub fn player_count(plugin: &Arc<Plugin>, options: &serde_json::Value) -> anyhow
     Ok(default_players(plugin, options)?.len())
 }
 
+/// [`resolve`], where `best` is the checkpoint shipped for the bridge when it was trained for
+/// `spec` ([`crate::best`]).
+pub fn resolve_for(plugin: &Plugin, spec: &EnvSpec, name: &str) -> anyhow::Result<SlotAgent> {
+    if name == "best"
+        && let Some(path) = crate::best::checkpoint_for(plugin.name(), spec)?
+    {
+        return Ok(SlotAgent::Checkpoint(path.display().to_string()));
+    }
+    resolve(plugin, name)
+}
+
 impl Lineup {
     /// `agent` in slot `seat`, `opponent` (default `random`) in every other slot.
+    /// `spec`: the pool's spec under the run's options ([`probe_spec`]).
     pub fn new(
         plugin: &Plugin,
-        players: usize,
+        spec: &EnvSpec,
         agent: &str,
         opponent: Option<&str>,
         seat: usize,
     ) -> anyhow::Result<Lineup> {
+        let players = spec.players.len();
         if seat >= players {
             bail!(
                 "--seat {seat}: `{}` has {players} player slot(s) (0..{})",
@@ -114,8 +172,8 @@ impl Lineup {
                 plugin.name()
             );
         }
-        let a = resolve(plugin, agent).context("--agent")?;
-        let o = resolve(plugin, opponent.unwrap_or("random")).context("--opponent")?;
+        let a = resolve_for(plugin, spec, agent).context("--agent")?;
+        let o = resolve_for(plugin, spec, opponent.unwrap_or("random")).context("--opponent")?;
         let players = (0..players)
             .map(|i| if i == seat { a.clone() } else { o.clone() })
             .collect();
@@ -126,73 +184,84 @@ impl Lineup {
         })
     }
 
-    /// The `players` array of the bridge config.
-    pub fn config_players(&self) -> Vec<String> {
-        self.players
-            .iter()
-            .map(|p| match p {
-                SlotAgent::Host(_) | SlotAgent::Checkpoint(_) => "host".to_owned(),
-                SlotAgent::Bridge(b) => b.clone(),
-                SlotAgent::External => "external".to_owned(),
-            })
-            .collect()
-    }
-
-    /// The buffer-row index of the agent's slot, when a host agent drives it.
-    pub fn agent_host_row(&self) -> Option<usize> {
-        match self.players[self.agent_player] {
-            SlotAgent::Host(_) | SlotAgent::Checkpoint(_) => Some(
-                self.players[..self.agent_player]
-                    .iter()
-                    .filter(|p| matches!(p, SlotAgent::Host(_) | SlotAgent::Checkpoint(_)))
-                    .count(),
-            ),
-            SlotAgent::Bridge(_) | SlotAgent::External => None,
+    /// Whether the host drives slot `i` (a bridge bot in the agent's seat is a host slot
+    /// with the bot as its stand-in, so the agent's rewards and costs reach the host).
+    fn host_drives(&self, i: usize) -> bool {
+        match &self.players[i] {
+            SlotAgent::Host(_) | SlotAgent::Checkpoint(_) => true,
+            SlotAgent::Bridge(_) => i == self.agent_player,
+            SlotAgent::External => false,
         }
     }
 
-    /// Fresh host agents, one per host slot in row order; checkpoints load onto the default
-    /// device (a GPU when there is one) and are refused if made for another `spec`.
-    pub fn make_agents(&self, spec: &EnvSpec) -> anyhow::Result<Vec<Box<dyn Agent>>> {
-        let device = bot_host_nn::Backend::probe().default_device();
-        self.players
-            .iter()
-            .filter_map(|p| match p {
-                SlotAgent::Host(name) => Some(Ok(make_host_agent(name) as Box<dyn Agent>)),
-                SlotAgent::Checkpoint(path) => Some(
-                    load_checkpoint_agent(std::path::Path::new(path), spec, device, self.greedy)
-                        .map(|a| a as Box<dyn Agent>)
-                        .with_context(|| format!("--agent {path}")),
-                ),
-                SlotAgent::Bridge(_) | SlotAgent::External => None,
+    /// The `players` array of the bridge config.
+    pub fn config_players(&self) -> Vec<String> {
+        (0..self.players.len())
+            .map(|i| match &self.players[i] {
+                _ if self.host_drives(i) => "host".to_owned(),
+                SlotAgent::Bridge(b) => b.clone(),
+                _ => "external".to_owned(),
             })
             .collect()
     }
-}
 
-/// The agent of a checkpoint file or training folder, by the algorithm its metadata names:
-/// S-ORACLE's own loader for `oracle`, the learners' for the five model-free algorithms.
-/// `greedy`: policy-gradient agents take their most likely legal action, Q-learning agents
-/// drop their evaluation epsilon (S-ORACLE's vote is greedy already).
-pub fn load_checkpoint_agent(
-    path: &std::path::Path,
-    spec: &EnvSpec,
-    device: tch::Device,
-    greedy: bool,
-) -> anyhow::Result<Box<dyn Agent + Send>> {
-    let file = bot_host_learners::resolve_checkpoint(path)?;
-    let meta = bot_host_nn::Checkpoint::load(&file)?.meta;
-    Ok(if meta.algorithm == bot_host_oracle::ALGORITHM {
-        Box::new(bot_host_oracle::OracleAgent::load(&file, spec, device)?)
-    } else {
-        let opts = bot_host_learners::AgentOptions {
-            greedy,
-            epsilon: greedy.then_some(0.0),
+    /// The `stand_ins` array of the bridge config: the agent's bot, when a bridge bot plays
+    /// the agent's seat.
+    pub fn config_stand_ins(&self) -> Option<Vec<Option<String>>> {
+        let SlotAgent::Bridge(bot) = &self.players[self.agent_player] else {
+            return None;
         };
-        Box::new(bot_host_learners::agent::LearnedAgent::load(
-            &file, spec, device, opts,
-        )?)
-    })
+        Some(
+            (0..self.players.len())
+                .map(|i| (i == self.agent_player).then(|| bot.clone()))
+                .collect(),
+        )
+    }
+
+    /// The buffer-row index of the agent's slot (`None` only for an outside driver).
+    pub fn agent_host_row(&self) -> Option<usize> {
+        self.host_drives(self.agent_player).then(|| {
+            (0..self.agent_player)
+                .filter(|&i| self.host_drives(i))
+                .count()
+        })
+    }
+
+    /// Fresh agents, one per host slot in row order: host agents, checkpoints (loaded onto
+    /// the default device, a GPU when there is one, and refused if made for another `spec`),
+    /// and [`Delegate`] for the agent's seat when a bridge bot plays it.
+    pub fn make_agents(&self, spec: &EnvSpec) -> anyhow::Result<Vec<Box<dyn Agent>>> {
+        (0..self.players.len())
+            .filter(|&i| self.host_drives(i))
+            .map(|i| match &self.players[i] {
+                SlotAgent::Host(name) => Ok(make_host_agent(name) as Box<dyn Agent>),
+                SlotAgent::Checkpoint(path) => {
+                    crate::learned::checkpoint_agent(std::path::Path::new(path), spec, self.greedy)
+                        .map(|a| a as Box<dyn Agent>)
+                        .with_context(|| format!("--agent {path}"))
+                }
+                SlotAgent::Bridge(bot) => {
+                    Ok(Box::new(Delegate::new(bot.clone())) as Box<dyn Agent>)
+                }
+                SlotAgent::External => unreachable!("outside drivers are not host slots"),
+            })
+            .collect()
+    }
+
+    /// `p0=rules (bridge) p1=random (host)`: who played each slot, for results headers.
+    pub fn describe(&self) -> String {
+        self.players
+            .iter()
+            .enumerate()
+            .map(|(i, p)| match p {
+                SlotAgent::Host(n) => format!("p{i}={n} (host)"),
+                SlotAgent::Bridge(n) => format!("p{i}={n} (bridge)"),
+                SlotAgent::Checkpoint(n) => format!("p{i}={n}"),
+                SlotAgent::External => format!("p{i}=external"),
+            })
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
 }
 
 /// `resolve` admits only names in [`HOST_AGENTS`].

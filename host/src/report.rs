@@ -1,24 +1,11 @@
-//! Turning episode results into the results table, the `--json` summary line and CSV rows.
+//! Writing episode rows as the results table and the per-episode CSV; the `--json` line is
+//! [`Summary::json_line`]. Every command that reports episodes writes them from the one
+//! results type, [`EpisodeRow`] and its [`Summary`].
 
 use std::fmt::Write as _;
 use std::time::Duration;
 
-use serde::Serialize;
-
-use crate::runner::{EpisodeResult, Outcome};
-
-/// The `--json` summary line; field order is part of the CLI contract.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Summary {
-    pub episodes: usize,
-    pub wins: usize,
-    pub losses: usize,
-    pub draws: usize,
-    /// `None` (JSON `null`) when a bridge bot drives the agent's slot.
-    pub mean_return: Option<f64>,
-    pub mean_cost: Option<f64>,
-    pub steps: u64,
-}
+use bot_host_env::{EpisodeRow, Summary};
 
 /// Mean and sample standard deviation.
 pub fn mean_std(xs: &[f64]) -> (f64, f64) {
@@ -35,33 +22,6 @@ pub fn mean_std(xs: &[f64]) -> (f64, f64) {
     (mean, var.sqrt())
 }
 
-fn column(
-    results: &[EpisodeResult],
-    f: impl Fn(&EpisodeResult) -> Option<f64>,
-) -> Option<Vec<f64>> {
-    results.iter().map(f).collect()
-}
-
-impl Summary {
-    pub fn of(results: &[EpisodeResult]) -> Summary {
-        let count = |o: Outcome| results.iter().filter(|r| r.outcome == o).count();
-        let mean = |v: Option<Vec<f64>>| v.filter(|v| !v.is_empty()).map(|v| mean_std(&v).0);
-        Summary {
-            episodes: results.len(),
-            wins: count(Outcome::Win),
-            losses: count(Outcome::Loss),
-            draws: count(Outcome::Draw),
-            mean_return: mean(column(results, |r| r.ret)),
-            mean_cost: mean(column(results, |r| r.cost)),
-            steps: results.iter().map(|r| r.steps).sum(),
-        }
-    }
-
-    pub fn json_line(&self) -> String {
-        serde_json::to_string(self).expect("summary serialises")
-    }
-}
-
 /// Peak resident set size of this process in KiB (Linux `VmHWM`), if readable.
 pub fn peak_rss_kib() -> Option<u64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
@@ -72,7 +32,7 @@ pub fn peak_rss_kib() -> Option<u64> {
 }
 
 /// The human-readable results table.
-pub fn table(title: &str, results: &[EpisodeResult], elapsed: Duration) -> String {
+pub fn table(title: &str, results: &[EpisodeRow], elapsed: Duration) -> String {
     let s = Summary::of(results);
     let n = s.episodes.max(1) as f64;
     let pct = |k: usize| 100.0 * k as f64 / n;
@@ -82,27 +42,18 @@ pub fn table(title: &str, results: &[EpisodeResult], elapsed: Duration) -> Strin
     for (name, k) in [("wins", s.wins), ("losses", s.losses), ("draws", s.draws)] {
         let _ = writeln!(t, "  {name:<14} {k:>8} {:>7.1}%", pct(k));
     }
-    let spread = |v: Option<Vec<f64>>| match v {
-        Some(v) if !v.is_empty() => {
+    let spread = |v: Vec<f64>| {
+        if v.is_empty() {
+            format!("{:>10}", "n/a")
+        } else {
             let (m, sd) = mean_std(&v);
             format!("{m:>10.3} ± {sd:.3} (sd)")
         }
-        _ => format!("{:>10}", "n/a (bridge bot)"),
     };
-    let _ = writeln!(
-        t,
-        "  {:<14} {}",
-        "return",
-        spread(column(results, |r| r.ret))
-    );
-    let _ = writeln!(
-        t,
-        "  {:<14} {}",
-        "cost",
-        spread(column(results, |r| r.cost))
-    );
-    let lens: Vec<f64> = results.iter().map(|r| r.steps as f64).collect();
-    let (ml, sl) = mean_std(&lens);
+    let column = |f: fn(&EpisodeRow) -> f64| results.iter().map(f).collect::<Vec<f64>>();
+    let _ = writeln!(t, "  {:<14} {}", "return", spread(column(|r| r.ret)));
+    let _ = writeln!(t, "  {:<14} {}", "cost", spread(column(|r| r.cost)));
+    let (ml, sl) = mean_std(&column(|r| r.steps as f64));
     let _ = writeln!(t, "  {:<14} {ml:>10.1} ± {sl:.1} (sd)", "episode steps");
     let secs = elapsed.as_secs_f64().max(1e-9);
     let _ = writeln!(
@@ -120,23 +71,18 @@ pub fn table(title: &str, results: &[EpisodeResult], elapsed: Duration) -> Strin
 }
 
 /// Per-episode CSV: `episode,seed,outcome,winner,return,cost,steps`.
-pub fn csv(results: &[EpisodeResult]) -> String {
+pub fn csv(results: &[EpisodeRow]) -> String {
     let mut out = String::from("episode,seed,outcome,winner,return,cost,steps\n");
-    let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
     for r in results {
-        let outcome = match r.outcome {
-            Outcome::Win => "win",
-            Outcome::Loss => "loss",
-            Outcome::Draw => "draw",
-        };
         let winner = r.winner.map(|w| w.to_string()).unwrap_or_default();
         let _ = writeln!(
             out,
-            "{},{},{outcome},{winner},{},{},{}",
+            "{},{},{},{winner},{},{},{}",
             r.index,
             r.seed,
-            opt(r.ret),
-            opt(r.cost),
+            r.outcome.name(),
+            r.ret,
+            r.cost,
             r.steps
         );
     }
@@ -146,37 +92,40 @@ pub fn csv(results: &[EpisodeResult]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use bot_host_env::Outcome;
 
-    fn ep(outcome: Outcome, ret: Option<f64>) -> EpisodeResult {
-        EpisodeResult {
-            index: 0,
-            seed: 0,
+    fn ep(index: usize, outcome: Outcome, ret: f64) -> EpisodeRow {
+        EpisodeRow {
+            index,
+            seed: 7,
+            env: 0,
+            row: 0,
+            player: 0,
             ret,
-            cost: ret.map(|_| 1.0),
+            cost: 1.0,
             steps: 10,
             outcome,
-            winner: None,
+            winner: Some(0),
+            truncated: false,
         }
     }
 
+    /// Protects the `--csv` contract: header and one line per episode, in the documented order.
     #[test]
-    fn summary_counts_outcomes_and_keeps_the_documented_field_order() {
-        let r = [
-            ep(Outcome::Win, Some(1.0)),
-            ep(Outcome::Loss, Some(-1.0)),
-            ep(Outcome::Win, Some(3.0)),
-        ];
+    fn csv_has_one_line_per_episode_in_the_documented_columns() {
+        let r = [ep(0, Outcome::Win, 1.5), ep(1, Outcome::Loss, -1.0)];
         assert_eq!(
-            Summary::of(&r).json_line(),
-            r#"{"episodes":3,"wins":2,"losses":1,"draws":0,"mean_return":1.0,"mean_cost":1.0,"steps":30}"#
+            csv(&r),
+            "episode,seed,outcome,winner,return,cost,steps\n0,7,win,0,1.5,1,10\n1,7,loss,0,-1,1,10\n"
         );
     }
 
     #[test]
-    fn a_bridge_driven_agent_has_no_return() {
-        let s = Summary::of(&[ep(Outcome::Draw, None)]);
-        assert_eq!(s.mean_return, None);
-        assert!(s.json_line().contains(r#""mean_return":null"#));
+    fn the_table_counts_outcomes() {
+        let r = [ep(0, Outcome::Win, 1.0), ep(1, Outcome::Win, 3.0)];
+        let t = table("t", &r, Duration::from_secs(1));
+        assert!(t.contains("wins                  2   100.0%"), "{t}");
+        assert!(t.contains("return              2.000 ± 1.414 (sd)"), "{t}");
     }
 
     #[test]

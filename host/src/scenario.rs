@@ -7,9 +7,7 @@ use anyhow::{Context, bail};
 use bot_host_scenario::{
     BridgeSetup, Limits, OnError, PlanesRef, Scenario, ScenarioError, StepOutcome, StepView,
 };
-use bot_host_sdk::Dtype;
-
-use crate::plugin::Pool;
+use bot_host_sdk::{Dtype, EnvSpec, Frame, PoolBuffers, PoolError, RawPool};
 
 /// Limits and error policy for every scenario the host runs, from the flags.
 #[derive(Debug, Clone, Copy)]
@@ -112,23 +110,131 @@ pub fn configure(
     Ok(s)
 }
 
-/// Run the scenario's per-step hooks for env `env` of `pool`, changing its reward, cost and
-/// flags in place. `step` is the env's step count in the episode.
+/// A pool with a Lua scenario's hooks applied to every env: `on_reset` after each reset (and a
+/// hot reload of a changed file, once per reset call), then after every bridge step the
+/// per-step hooks, which change the step's rewards, costs and flags in place before any
+/// consumer reads them. Without a scenario it is the pool itself.
+#[derive(Debug)]
+pub struct ScenarioPool<P> {
+    pool: P,
+    scenario: Option<Scenario>,
+    /// The pool's spec (the hooks read it while the pool's buffers are borrowed).
+    spec: EnvSpec,
+    /// Per env: steps of the current episode (the hooks' `step`).
+    steps: Vec<u64>,
+}
+
+impl<P: RawPool> ScenarioPool<P> {
+    /// `scenario` (already configured by its `on_init`) is bound to the pool's spec here.
+    pub fn new(pool: P, scenario: Option<Scenario>) -> Result<ScenarioPool<P>, ScenarioError> {
+        let mut scenario = scenario;
+        if let Some(s) = scenario.as_mut() {
+            s.bind(pool.spec(), pool.num_envs())?;
+        }
+        Ok(ScenarioPool {
+            spec: pool.spec().clone(),
+            steps: vec![0; pool.num_envs()],
+            pool,
+            scenario,
+        })
+    }
+
+    pub fn inner(&self) -> &P {
+        &self.pool
+    }
+
+    fn error(&self, call: &'static str, e: impl std::fmt::Display) -> PoolError {
+        let name = self
+            .scenario
+            .as_ref()
+            .map_or_else(String::new, |s| s.path().display().to_string());
+        PoolError::new(format!("scenario {name}"), call, e.to_string())
+    }
+}
+
+impl<P: RawPool> RawPool for ScenarioPool<P> {
+    fn spec(&self) -> &EnvSpec {
+        self.pool.spec()
+    }
+
+    fn num_envs(&self) -> usize {
+        self.pool.num_envs()
+    }
+
+    fn reset(&mut self, ids: &[u32], seeds: &[u64]) -> Result<(), PoolError> {
+        self.pool.reset(ids, seeds)?;
+        let Some(s) = self.scenario.as_mut() else {
+            return Ok(());
+        };
+        let mut failed = None;
+        for (&id, &seed) in ids.iter().zip(seeds) {
+            self.steps[id as usize] = 0;
+            if let Err(e) = s.on_reset(id as usize, seed) {
+                failed = Some(e);
+                break;
+            }
+        }
+        if let Some(e) = failed {
+            return Err(self.error("on_reset", e));
+        }
+        hot_reload(s);
+        Ok(())
+    }
+
+    fn step(&mut self, ids: &[u32], actions: &[i32]) -> Result<(), PoolError> {
+        self.pool.step(ids, actions)?;
+        let Some(s) = self.scenario.as_mut() else {
+            return Ok(());
+        };
+        let mut failed = None;
+        for &id in ids {
+            let env = id as usize;
+            self.steps[env] += 1;
+            let r = after_step(s, &self.spec, self.pool.buffers_mut(), env, self.steps[env]);
+            drain_log(s);
+            if let Err(e) = r {
+                failed = Some(e);
+                break;
+            }
+        }
+        if let Some(e) = failed {
+            return Err(self.error("step hooks", e));
+        }
+        Ok(())
+    }
+
+    fn buffers(&self) -> &PoolBuffers {
+        self.pool.buffers()
+    }
+
+    fn buffers_mut(&mut self) -> &mut PoolBuffers {
+        self.pool.buffers_mut()
+    }
+
+    fn info(&mut self) -> Result<serde_json::Value, PoolError> {
+        self.pool.info()
+    }
+
+    fn render(&mut self, env: usize) -> Result<Option<Frame>, PoolError> {
+        self.pool.render(env)
+    }
+}
+
+/// Run the scenario's per-step hooks for env `env`, changing its reward, cost and flags in
+/// `b` in place. `step` is the env's step count in the episode.
 pub fn after_step(
     scenario: &mut Scenario,
-    pool: &mut Pool,
+    spec: &EnvSpec,
+    b: &mut PoolBuffers,
     env: usize,
     step: u64,
 ) -> Result<(), ScenarioError> {
-    let spec = pool.spec();
     let slots = spec.host_slots();
     let rows = |per_row: usize| env * slots * per_row..(env + 1) * slots * per_row;
     let (pl, vl) = (spec.planes.len(), spec.vector.len());
-    let dtype = spec.planes.dtype;
-    let b = &mut pool.buffers;
     let n = (b.event_counts[env] as usize).min(b.events_per_env);
     let events = &b.events[env * b.events_per_env..env * b.events_per_env + n];
-    let planes = match dtype {
+    let planes = match spec.planes.dtype {
         Dtype::U8 => PlanesRef::U8(&b.planes_u8[rows(pl)]),
         Dtype::F32 => PlanesRef::F32(&b.planes_f32[rows(pl)]),
     };
@@ -145,6 +251,15 @@ pub fn after_step(
         truncated: &mut b.truncated[env],
     };
     scenario.after_step(env, view, out)
+}
+
+/// Swap in a changed scenario file if it loads; keep the running one otherwise.
+fn hot_reload(s: &mut Scenario) {
+    match s.reload_if_changed() {
+        Ok(true) => eprintln!("scenario reloaded: {}", s.path().display()),
+        Ok(false) => {}
+        Err(e) => eprintln!("scenario reload refused, the previous version keeps running: {e}"),
+    }
 }
 
 /// Print what the scenario logged and the hooks it disabled.

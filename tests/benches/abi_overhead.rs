@@ -9,7 +9,7 @@
 use std::hint::black_box;
 
 use bot_host::plugin::{Plugin, Pool};
-use bot_host_sdk::{DirectPool, Rng, rng::mix_seed};
+use bot_host_sdk::{DirectPool, RawPool, Rng, rng::mix_seed};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use linewars::LineWars;
 

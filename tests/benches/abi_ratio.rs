@@ -8,7 +8,7 @@
 use std::time::Instant;
 
 use bot_host::plugin::{Plugin, Pool};
-use bot_host_sdk::{DirectPool, Rng, rng::mix_seed};
+use bot_host_sdk::{DirectPool, RawPool, Rng, rng::mix_seed};
 use linewars::LineWars;
 
 mod support;

@@ -3,6 +3,7 @@
 //! returns an error, a bridge that panics inside `step`, an unknown plugin name.
 
 use bot_host::plugin::{LoadError, Plugin, Pool};
+use bot_host_sdk::RawPool;
 use bot_host_tests::{plugin, run, scratch, stderr};
 
 fn assert_clean_failure(o: &std::process::Output, needles: &[&str]) {
@@ -61,14 +62,14 @@ fn a_wrong_abi_version_names_both_versions() {
         &o,
         &[
             lib.to_str().unwrap(),
-            "ABI version 999",
-            "this host speaks version 1",
+            "ABI version 1,",
+            "this host speaks version 2",
         ],
     );
     match Plugin::load(&lib) {
         Err(LoadError::AbiVersion {
-            found: 999,
-            expected: 1,
+            found: 1,
+            expected: 2,
             ..
         }) => {}
         other => panic!("expected an ABI version error, got {other:?}"),

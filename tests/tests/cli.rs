@@ -1,4 +1,4 @@
-//! The CLI as users and scripts rely on it (DESIGN.md, "CLI"), end to end through the real
+//! The CLI as users and scripts rely on it (docs/design.md §5), end to end through the real
 //! Deep Line Wars plugin: `list`, `check`, `play` with its `--json` line, its determinism
 //! across thread counts, seats, CSV output, and agent-name errors.
 
@@ -15,7 +15,7 @@ fn list_shows_linewars_with_its_version_and_abi_and_the_torch_backend() {
         .unwrap_or_else(|| panic!("no linewars line in:\n{out}"));
     let cols: Vec<&str> = line.split_whitespace().collect();
     assert_eq!(cols[1], env!("CARGO_PKG_VERSION"), "{line}");
-    assert_eq!(cols[2], "1", "ABI column: {line}");
+    assert_eq!(cols[2], "2", "ABI column: {line}");
     assert!(cols[3].ends_with("liblinewars.so"), "{line}");
     assert!(out.contains("torch: libtorch 2.13.0"), "{out}");
     assert!(
@@ -143,10 +143,10 @@ fn no_subcommand_means_play_and_best_names_the_expert() {
     assert!(o.status.success(), "{}", stderr(&o));
     let s = summary(&o);
     assert_eq!(s["episodes"], 2);
-    assert!(
-        s["mean_return"].is_null(),
-        "a bridge bot has no host-side return"
-    );
+    // The bridge's bot plays the agent's seat as a host slot's stand-in, so the host sees
+    // the slot's rewards: the summary carries the return and cost.
+    assert!(s["mean_return"].is_number(), "{s}");
+    assert!(s["mean_cost"].is_number(), "{s}");
 }
 
 #[test]
@@ -170,7 +170,7 @@ fn the_table_names_the_lineup_and_csv_gets_one_row_per_episode() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
-    assert!(out.contains("p0=expert p1=random"), "{out}");
+    assert!(out.contains("p0=expert (bridge) p1=random (host)"), "{out}");
     for row in ["wins", "losses", "draws", "return", "cost", "env steps"] {
         assert!(out.contains(row), "{row}: {out}");
     }

@@ -96,6 +96,44 @@ fn a_paper_scenario_sets_the_map_and_the_opponent() {
     );
 }
 
+/// Protects "an explicit flag always wins": `one_v_one` sets the opponent to `rules`, but the
+/// user asked for `random`, so `random` plays, and a note on stderr names the flag, the
+/// scenario's choice and the one kept. Without the flag, the scenario's opponent plays.
+#[test]
+fn an_explicit_opponent_wins_over_the_scenarios_and_says_so() {
+    let play = |extra: &[&str]| {
+        let mut args = vec![
+            "play",
+            "--plugin",
+            "deeprts",
+            "--scenario",
+            "one_v_one",
+            "--agent",
+            "rules",
+            "--episodes",
+            "2",
+        ];
+        args.extend_from_slice(extra);
+        bot_host_tests::bot_host()
+            .current_dir(workspace_root())
+            .args(&args)
+            .output()
+            .unwrap()
+    };
+    let o = play(&["--opponent", "random"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (out, err) = (stdout(&o), stderr(&o));
+    assert!(out.contains("p1=random (bridge)"), "{out}");
+    assert!(
+        err.contains("note: --opponent random overrides the scenario's rules"),
+        "{err}"
+    );
+    let o = play(&[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("p1=rules (bridge)"), "{}", stdout(&o));
+    assert!(!stderr(&o).contains("overrides"), "{}", stderr(&o));
+}
+
 #[test]
 fn a_sandbox_escape_stops_the_run_naming_file_line_and_hook() {
     let dir = scratch("evil-scenario");

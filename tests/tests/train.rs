@@ -306,8 +306,57 @@ fn oracle_flags_are_checked() {
     let o = with(&["--agent", "ppo", "--scheme", "2", "--expert", "random"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("S-ORACLE's"), "{}", stderr(&o));
-    let o = with(&["--agent", "oracle", "--scheme", "2", "--expert", "rules"]);
+    let o = with(&["--agent", "oracle", "--scheme", "2", "--expert", "nobody"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("cannot be an expert"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--expert") && stderr(&o).contains("unknown agent `nobody`"),
+        "{}",
+        stderr(&o)
+    );
     assert!(!out.join("final.safetensors").exists());
+}
+
+/// Protects scheme 2 with a bridge bot as the expert through the CLI (ABI 2): the bridge's
+/// `rules` bot stands in for the learner's slot while the world model records its traces
+/// (crate-internal tests check that the recorded actions are the bot's), then S-ORACLE trains
+/// on, and the run ends with a checkpoint.
+#[test]
+fn oracle_scheme2_learns_first_from_a_bridge_bot() {
+    let dir = scratch("train-oracle-scheme2-rules");
+    let out = dir.join("run");
+    let maze = workspace_root().join("scenarios/deeprts/lava_maze.lua");
+    let o = train(
+        &out,
+        &[
+            "--plugin",
+            "deeprts",
+            "--scenario",
+            maze.to_str().unwrap(),
+            "--agent",
+            "oracle",
+            "--scheme",
+            "2",
+            "--expert",
+            "rules",
+            "--steps",
+            "64",
+            "--envs",
+            "2",
+            "--set",
+            "expert_steps=32",
+            "--set",
+            "offline_updates=1",
+            "--set",
+            "learning_starts=24",
+            "--set",
+            "batch_size=4",
+            "--set",
+            "seq_len=8",
+            "--json",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&o);
+    assert_eq!(s["algorithm"], "oracle", "{s}");
+    assert!(out.join("final.safetensors").exists());
 }

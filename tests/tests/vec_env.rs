@@ -1,13 +1,26 @@
-//! A plugin pool seen by a learner (`PoolVecEnv`): auto-reset on the episode's last step, one
-//! row per host slot, outcomes reported on the step an episode ends, the observation each
-//! truncated episode ended on kept aside, and the same trajectories as the bridge's own
-//! auto-reset.
+//! A plugin pool through the C ABI as the one vector env (`PoolEnv` over the host's `Pool`):
+//! auto-reset on the episode's last step, one row per host slot, outcomes and episode rows
+//! reported on the step an episode ends, the observation each truncated episode ended on kept
+//! aside, and the same trajectories as the bridge's own auto-reset.
 
 use bot_host::plugin::{Plugin, Pool};
-use bot_host::vec_env::PoolVecEnv;
-use bot_host_policy::vec_env::RowBook;
-use bot_host_policy::{PlanesRef, RowOutcome, VecEnv};
+use bot_host_policy::{EpisodeCounter, Episodes, PlanesRef, PoolEnv, RowOutcome, VecEnv};
+use bot_host_sdk::RawPool;
+use bot_host_sdk::rng::mix_seed;
 use bot_host_tests::plugin;
+
+type PoolVecEnv = PoolEnv<Pool>;
+
+/// `players` of plugin `p` with `options`, `n` envs, as a vector env.
+fn pool_env(
+    p: &std::sync::Arc<Plugin>,
+    players: &[&str],
+    options: &serde_json::Value,
+    n: usize,
+) -> PoolVecEnv {
+    let config = serde_json::json!({"players": players, "auto_reset": false, "options": options});
+    PoolEnv::over(Pool::create(p, &config, n).unwrap())
+}
 
 /// A uniformly drawn legal action for every row of `env` (one action component each).
 fn legal_random(env: &PoolVecEnv, rng: &mut bot_host_sdk::Rng, actions: &mut [i32]) {
@@ -20,7 +33,7 @@ fn legal_random(env: &PoolVecEnv, rng: &mut bot_host_sdk::Rng, actions: &mut [i3
 #[test]
 fn episodes_auto_reset_and_report_their_outcome_once() {
     let p = Plugin::load(&plugin("testkit-faulty")).unwrap();
-    let mut env = PoolVecEnv::new(&p, &["host".into()], &serde_json::json!({}), 3).unwrap();
+    let mut env = pool_env(&p, &["host"], &serde_json::json!({}), 3);
     assert_eq!(env.rows(), 3);
     env.reset(5).unwrap();
     let actions = vec![1; 3];
@@ -65,12 +78,13 @@ fn episodes_auto_reset_and_report_their_outcome_once() {
 fn hand_made_resets_match_the_bridges_auto_reset() {
     let p = Plugin::load(&plugin("elf")).unwrap();
     let options = serde_json::json!({"max_tick": 200});
-    let players = ["host".to_string(), "simple".to_string()];
-    let mut env = PoolVecEnv::new(&p, &players, &options, 2).unwrap();
+    let players = ["host", "simple"];
+    let mut env = pool_env(&p, &players, &options, 2);
     let config = serde_json::json!({"players": players, "auto_reset": true, "options": options});
     let mut pool = Pool::create(&p, &config, 2).unwrap();
     env.reset(4).unwrap();
-    let seeds = RowBook::new(pool.spec(), 2).reset_seeds(4);
+    // An endless plan starts env `e` from `mix_seed(seed ^ mix_seed(e))`.
+    let seeds: Vec<u64> = (0..2u64).map(|e| mix_seed(4 ^ mix_seed(e))).collect();
     pool.reset(&[0, 1], &seeds).unwrap();
     let planes = |b: &bot_host_policy::Batch<'_>| match b.planes {
         PlanesRef::F32(p) => p.to_vec(),
@@ -113,8 +127,8 @@ fn hand_made_resets_match_the_bridges_auto_reset() {
 #[test]
 fn linewars_against_its_expert_gives_one_learner_row_per_env() {
     let p = Plugin::load(&plugin("linewars")).unwrap();
-    let players = ["host".to_string(), "expert".to_string()];
-    let mut env = PoolVecEnv::new(&p, &players, &serde_json::json!({"map": "12x11"}), 2).unwrap();
+    let players = ["host", "expert"];
+    let mut env = pool_env(&p, &players, &serde_json::json!({"map": "12x11"}), 2);
     assert_eq!(env.rows(), 2);
     env.reset(1).unwrap();
     let mut actions = vec![0i32; 2 * env.spec().action.len()];
@@ -131,4 +145,32 @@ fn linewars_against_its_expert_gives_one_learner_row_per_env() {
         }
     }
     assert!(ended >= 2, "episodes end and are reported");
+}
+
+/// Protects the one episode loop's books: a numbered plan of 7 episodes over 3 envs plays
+/// exactly episodes 0..7, each once and from its own seed, reports each as one row on the
+/// step it ends, and leaves every env idle once the plan is spent.
+#[test]
+fn a_numbered_plan_plays_each_episode_once_and_then_goes_idle() {
+    let p = Plugin::load(&plugin("testkit-faulty")).unwrap();
+    let mut env = pool_env(&p, &["host"], &serde_json::json!({}), 3);
+    env.start(Episodes::Numbered(EpisodeCounter::new(9, 7)))
+        .unwrap();
+    let mut rows = Vec::new();
+    let mut starts = env.started().to_vec();
+    let actions = vec![1; 3];
+    while !env.live_rows().is_empty() {
+        env.step(&actions).unwrap();
+        rows.extend(env.finished().iter().cloned());
+        starts.extend(env.started().iter().copied());
+    }
+    let mut indices: Vec<usize> = rows.iter().map(|r| r.index).collect();
+    indices.sort();
+    assert_eq!(indices, (0..7).collect::<Vec<_>>());
+    for r in &rows {
+        assert_eq!(r.steps, 10, "the testkit game lasts 10 steps");
+        assert!(r.truncated);
+        assert_eq!(r.seed, mix_seed(9 ^ mix_seed(r.index as u64)));
+    }
+    assert_eq!(starts.len(), 7, "{starts:?}");
 }

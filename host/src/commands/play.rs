@@ -4,20 +4,24 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::Context;
+use bot_host_env::Summary;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::cli::PlayArgs;
-use crate::lineup::{Lineup, player_count};
+use crate::lineup::{Lineup, probe_spec};
 use crate::plugin::SearchPath;
-use crate::report::{Summary, csv, table};
+use crate::report::{csv, table};
 use crate::runner::{PlaySetup, play};
 
 pub fn run(search: &SearchPath, args: &PlayArgs) -> anyhow::Result<ExitCode> {
     let plugin = super::load(&args.game.plugin, search)?;
-    let (options, opponent, seat, scenario) =
-        super::apply_scenario(&plugin, &args.game, args.opponent.as_ref(), args.seat)?;
-    let players = player_count(&plugin, &options)?;
-    let mut lineup = Lineup::new(&plugin, players, &args.agent, opponent.as_deref(), seat)?;
+    let applied = super::apply_scenario(&plugin, &args.game, args.opponent.as_ref(), args.seat)?;
+    for line in &applied.overridden {
+        eprintln!("{line}");
+    }
+    let (seat, opponent) = (applied.seat, applied.opponent);
+    let spec = probe_spec(&plugin, &applied.options)?;
+    let mut lineup = Lineup::new(&plugin, &spec, &args.agent, opponent.as_deref(), seat)?;
     lineup.greedy = args.greedy;
     let episodes = args.episodes as usize;
     let threads = args
@@ -27,13 +31,13 @@ pub fn run(search: &SearchPath, args: &PlayArgs) -> anyhow::Result<ExitCode> {
     let envs = (args.envs as usize).min(episodes.div_ceil(threads)).max(1);
     let setup = PlaySetup {
         plugin,
-        options,
+        options: applied.options,
         lineup,
         episodes,
         seed: args.seed,
         envs_per_thread: envs,
         threads: threads.min(episodes),
-        scenario,
+        scenario: applied.scenario,
     };
     let progress = if args.json {
         ProgressBar::hidden()
@@ -57,13 +61,6 @@ pub fn run(search: &SearchPath, args: &PlayArgs) -> anyhow::Result<ExitCode> {
     if args.json {
         println!("{}", Summary::of(&results).json_line());
     } else {
-        let names: Vec<String> = setup
-            .lineup
-            .players
-            .iter()
-            .enumerate()
-            .map(|(i, p)| format!("p{i}={}", p.name()))
-            .collect();
         let title = format!(
             "{} · {} (seat {}) vs {} · {} episodes · seed {} · {} threads x {} envs · {}",
             setup.plugin.name(),
@@ -74,7 +71,7 @@ pub fn run(search: &SearchPath, args: &PlayArgs) -> anyhow::Result<ExitCode> {
             args.seed,
             setup.threads,
             setup.envs_per_thread,
-            names.join(" ")
+            setup.lineup.describe()
         );
         print!("{}", table(&title, &results, start.elapsed()));
     }

@@ -12,10 +12,11 @@ use anyhow::bail;
 use indicatif::ProgressBar;
 
 use crate::cli::ServeArgs;
-use crate::lineup::{Lineup, SlotAgent, player_count};
+use crate::lineup::{Lineup, SlotAgent, probe_spec};
 use crate::plugin::SearchPath;
-use crate::report::{Summary, table};
+use crate::report::table;
 use crate::runner::{PlaySetup, play};
+use bot_host_env::Summary;
 
 pub fn run(search: &SearchPath, args: &ServeArgs) -> anyhow::Result<ExitCode> {
     if let Some(s) = &args.game.scenario {
@@ -27,8 +28,8 @@ pub fn run(search: &SearchPath, args: &ServeArgs) -> anyhow::Result<ExitCode> {
     let plugin = super::load(&args.game.plugin, search)?;
     let mut options = args.game.options_json();
     options["serve"] = serde_json::json!({ "host": args.host, "port": args.port });
-    let players = player_count(&plugin, &options)?;
-    let mut lineup = Lineup::new(&plugin, players, &args.agent, None, 0)?;
+    let spec = probe_spec(&plugin, &options)?;
+    let mut lineup = Lineup::new(&plugin, &spec, &args.agent, None, 0)?;
     lineup.greedy = args.greedy;
     for (i, p) in lineup.players.iter_mut().enumerate() {
         if i != lineup.agent_player {

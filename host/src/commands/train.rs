@@ -2,20 +2,19 @@
 //! checkpoints, metrics and Ctrl-C that saves before it exits.
 
 use std::process::ExitCode;
-use std::str::FromStr;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, bail};
-use bot_host_learners::{Algo, Progress, TrainConfig, TrainHooks, Versus, train};
-use bot_host_oracle::Scheme;
-use bot_host_policy::{Agent, VecEnv};
+use bot_host_learners::{Progress, TrainConfig, TrainHooks, Versus, names, train_with_expert};
+use bot_host_policy::{Agent, Delegate, PoolEnv, VecEnv};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::cli::TrainArgs;
-use crate::lineup::{SlotAgent, load_checkpoint_agent, make_host_agent, player_count, resolve};
-use crate::plugin::SearchPath;
-use crate::vec_env::PoolVecEnv;
+use crate::learned::{algorithms, load_checkpoint_agent};
+use crate::lineup::{SlotAgent, make_host_agent, player_count, resolve};
+use crate::plugin::{Pool, SearchPath};
+use crate::scenario::ScenarioPool;
 
 /// The device named by `--device`.
 pub fn device(name: &str) -> anyhow::Result<tch::Device> {
@@ -33,23 +32,21 @@ pub fn device(name: &str) -> anyhow::Result<tch::Device> {
     }
 }
 
-/// Scheme 2's expert: a host agent or a checkpoint. Bridge bots cannot be experts: the ABI
-/// lets a bot drive a slot, but not tell the host what it chose.
+/// The expert of scheme 2 (of an algorithm that learns from one first): a host agent, a
+/// checkpoint, or a bot of the bridge. A bridge bot stands in for the learner's slot during
+/// the expert phase ([`Delegate`]): the bridge reports what it played (ABI 2 `taken`), and
+/// those are the actions the world model learns from.
 fn expert_agent(
-    plugin: &crate::plugin::Plugin,
-    name: &str,
+    expert: &SlotAgent,
     spec: &bot_host_sdk::EnvSpec,
     device: tch::Device,
 ) -> anyhow::Result<Box<dyn Agent + Send>> {
-    match resolve(plugin, name).context("--expert")? {
-        SlotAgent::Host(n) => Ok(make_host_agent(&n)),
+    match expert {
+        SlotAgent::Host(n) => Ok(make_host_agent(n)),
         SlotAgent::Checkpoint(p) => {
-            load_checkpoint_agent(std::path::Path::new(&p), spec, device, false)
+            load_checkpoint_agent(std::path::Path::new(p), spec, device, false)
         }
-        SlotAgent::Bridge(b) => bail!(
-            "--expert {b}: a bot of the bridge cannot be an expert (the host never sees its \
-             choices); use a host agent or a checkpoint"
-        ),
+        SlotAgent::Bridge(b) => Ok(Box::new(Delegate::new(b.clone()))),
         SlotAgent::External => bail!("--expert external: not an agent the host can run"),
     }
 }
@@ -77,20 +74,26 @@ impl TrainHooks for BarHooks {
 }
 
 pub fn run(search: &SearchPath, args: &TrainArgs) -> anyhow::Result<ExitCode> {
-    let oracle = args.agent.eq_ignore_ascii_case(bot_host_oracle::ALGORITHM);
-    let algo = if oracle {
-        None
-    } else {
-        Some(Algo::from_str(&args.agent).map_err(|_| {
-            anyhow::anyhow!(
-                "--agent {}: unknown algorithm (valid: ppo, a2c, dqn, rainbow, impala, oracle)",
-                args.agent
-            )
-        })?)
-    };
-    match (oracle, args.scheme, &args.expert) {
+    let registry = algorithms();
+    let algo = bot_host_learners::find(&registry, &args.agent).map_err(|_| {
+        anyhow::anyhow!(
+            "--agent {}: unknown algorithm (valid: {})",
+            args.agent,
+            names(&registry)
+        )
+    })?;
+    match (algo.learns_from_expert(), args.scheme, &args.expert) {
         (false, 2, _) | (false, _, Some(_)) => {
-            bail!("--scheme and --expert are S-ORACLE's (--agent oracle)")
+            let (titles, names): (Vec<&str>, Vec<&str>) = registry
+                .iter()
+                .filter(|a| a.learns_from_expert())
+                .map(|a| (a.title(), a.name()))
+                .unzip();
+            bail!(
+                "--scheme and --expert are {}'s (--agent {})",
+                titles.join("'s or "),
+                names.join(" or --agent ")
+            )
         }
         (true, 2, None) => {
             bail!("--scheme 2 needs --expert A: the agent whose play the world model learns first")
@@ -100,8 +103,16 @@ pub fn run(search: &SearchPath, args: &TrainArgs) -> anyhow::Result<ExitCode> {
     }
     let device = device(&args.device)?;
     let plugin = super::load(&args.game.plugin, search)?;
-    let (options, opponent, seat, scenario) =
-        super::apply_scenario(&plugin, &args.game, args.opponent.as_ref(), 0)?;
+    let applied = super::apply_scenario(&plugin, &args.game, args.opponent.as_ref(), None)?;
+    for line in &applied.overridden {
+        eprintln!("{line}");
+    }
+    let (options, opponent, seat, scenario) = (
+        applied.options,
+        applied.opponent,
+        applied.seat,
+        applied.scenario,
+    );
     if seat != 0 {
         bail!("--scenario: its on_init seats the agent in slot {seat}; training plays slot 0");
     }
@@ -124,18 +135,38 @@ pub fn run(search: &SearchPath, args: &TrainArgs) -> anyhow::Result<ExitCode> {
     if let Some(SlotAgent::Checkpoint(p)) = &opponent {
         bail!("--opponent {p}: training against a checkpoint is not supported yet");
     }
+    let expert = match &args.expert {
+        Some(name) => Some(resolve(&plugin, name).context("--expert")?),
+        None => None,
+    };
+    let mut config = serde_json::json!({
+        "players": lineup,
+        "auto_reset": false,
+        "options": options,
+    });
+    if let Some(SlotAgent::Bridge(bot)) = &expert {
+        let stand_ins: Vec<Option<&str>> = (0..players)
+            .map(|i| (i == 0).then_some(bot.as_str()))
+            .collect();
+        config["stand_ins"] = serde_json::json!(stand_ins);
+    }
     let mut envs: Vec<Box<dyn VecEnv + Send>> = Vec::new();
     for _ in 0..args.threads {
-        let env = match &scenario {
-            None => PoolVecEnv::new(&plugin, &lineup, &options, args.envs as usize)?,
+        let pool = Pool::create(&plugin, &config, args.envs as usize)?;
+        // Each worker its own Lua state, configured as the first one was.
+        let lua = match &scenario {
+            None => None,
             Some(sc) => {
-                // Each worker its own Lua state, configured as the first one was.
                 let mut setup = sc.setup.clone();
-                let lua =
-                    crate::scenario::configure(&sc.path, sc.limits, plugin.name(), &mut setup)?;
-                PoolVecEnv::with_scenario(&plugin, &lineup, &options, args.envs as usize, lua)?
+                Some(crate::scenario::configure(
+                    &sc.path,
+                    sc.limits,
+                    plugin.name(),
+                    &mut setup,
+                )?)
             }
         };
+        let env = PoolEnv::over(ScenarioPool::new(pool, lua)?);
         envs.push(match &opponent {
             Some(SlotAgent::Host(name)) if players == 2 => {
                 Box::new(Versus::new(Box::new(env), make_host_agent(name))?)
@@ -183,19 +214,11 @@ pub fn run(search: &SearchPath, args: &TrainArgs) -> anyhow::Result<ExitCode> {
         bar: bar.clone(),
         stop,
     };
-    let summary = match algo {
-        Some(algo) => train(algo, envs, &cfg, &args.out, &mut hooks)?,
-        None => {
-            let scheme = match &args.expert {
-                None => Scheme::Concurrent,
-                Some(name) => {
-                    let spec = envs[0].spec().clone();
-                    Scheme::Expert(expert_agent(&plugin, name, &spec, device)?)
-                }
-            };
-            bot_host_oracle::train(envs, &cfg, scheme, &args.out, &mut hooks)?
-        }
+    let expert = match &expert {
+        None => None,
+        Some(e) => Some(expert_agent(e, envs[0].spec(), device)?),
     };
+    let summary = train_with_expert(algo, envs, &cfg, expert, &args.out, &mut hooks)?;
     bar.finish_and_clear();
     if args.json {
         println!("{}", serde_json::to_string(&summary)?);

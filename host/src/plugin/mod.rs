@@ -7,6 +7,7 @@ mod discovery;
 mod library;
 mod pool;
 
+pub use bot_host_sdk::PoolError;
 pub use discovery::{SearchPath, find_plugin, plugin_file_name};
 pub use library::{LoadError, Plugin};
-pub use pool::{Buffers, Pool, PoolError};
+pub use pool::{PluginPools, Pool};
