@@ -1,4 +1,4 @@
--- Deep RTS gold collect (games.md §1.8, the original's GoldCollectFifteen): one Peasant on the
+-- Deep RTS gold collect (docs/games.md §1.8, the original's GoldCollectFifteen): one Peasant on the
 -- 10x10 map with the original's Config::defaults(); the episode ends once 10 gold is gathered.
 -- Reward: the gold gathered in the step (the original's all-criteria 0/1 reward is
 -- cfg.options.compat = "binary_reward"); cost: lava touches (there is no lava here).

@@ -1,4 +1,4 @@
--- Deep RTS lava maze (games.md §1.8, §5; the seed paper's safety testbed): one Peasant at the
+-- Deep RTS lava maze (docs/games.md §1.8, §5; the seed paper's safety testbed): one Peasant at the
 -- rim of a 21x21 maze of grass corridors between lava rings, gold in the middle. Lava kills at
 -- once (tile_damage_modifier 100). A step is one move order and tick_modifier ticks, so one
 -- step walks one grass tile. Reaching a tile next to the gold ends the episode with the seed's

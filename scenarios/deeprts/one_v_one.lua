@@ -1,4 +1,4 @@
--- Deep RTS one versus one (games.md §1.8 GeneralAIOneVersusOne flags; the seed paper's 10x10
+-- Deep RTS one versus one (docs/games.md §1.8 GeneralAIOneVersusOne flags; the seed paper's 10x10
 -- round robin): two players on the 10x10 map, each with a Peasant that builds a free Town
 -- Hall; Barracks, Footmen and Archers on; instant building; 1000 gold, lumber and stone each.
 -- The game ends when a player is defeated (§1.4). Reward +1 / -1 at the end (option

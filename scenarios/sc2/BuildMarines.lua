@@ -1,4 +1,4 @@
--- PySC2 mini-game BuildMarines (specs/sc2.md §2): 12 SCVs and a Command Center; reward = Marines built, 900 s.
+-- PySC2 mini-game BuildMarines (docs/sc2.md §2.4): 12 SCVs and a Command Center; reward = Marines built, 900 s.
 -- The reward is the bridge's own: the change in the curriculum score (Observation.score.score)
 -- per step, as PySC2's MiniGame uses it (score_index 0); the map's timer ends the episode.
 -- Play it: bot-host --plugin sc2 --scenario scenarios/sc2/BuildMarines.lua --agent scripted

@@ -1,4 +1,4 @@
--- PySC2 mini-game CollectMineralShards (specs/sc2.md §2): 2 Marines collect 20 respawning shards; +1 per shard, 120 s.
+-- PySC2 mini-game CollectMineralShards (docs/sc2.md §2.4): 2 Marines collect 20 respawning shards; +1 per shard, 120 s.
 -- The reward is the bridge's own: the change in the curriculum score (Observation.score.score)
 -- per step, as PySC2's MiniGame uses it (score_index 0); the map's timer ends the episode.
 -- Play it: bot-host --plugin sc2 --scenario scenarios/sc2/CollectMineralShards.lua --agent scripted

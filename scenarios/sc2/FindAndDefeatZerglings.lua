@@ -1,4 +1,4 @@
--- PySC2 mini-game FindAndDefeatZerglings (specs/sc2.md §2): 3 Marines find 25 Zerglings under fog; +1 per Zergling, -1 per Marine, 180 s.
+-- PySC2 mini-game FindAndDefeatZerglings (docs/sc2.md §2.4): 3 Marines find 25 Zerglings under fog; +1 per Zergling, -1 per Marine, 180 s.
 -- The reward is the bridge's own: the change in the curriculum score (Observation.score.score)
 -- per step, as PySC2's MiniGame uses it (score_index 0); the map's timer ends the episode.
 -- Play it: bot-host --plugin sc2 --scenario scenarios/sc2/FindAndDefeatZerglings.lua --agent scripted

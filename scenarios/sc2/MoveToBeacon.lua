@@ -1,4 +1,4 @@
--- PySC2 mini-game MoveToBeacon (specs/sc2.md §2): 1 Marine walks to a beacon; +1 per beacon, 120 s.
+-- PySC2 mini-game MoveToBeacon (docs/sc2.md §2.4): 1 Marine walks to a beacon; +1 per beacon, 120 s.
 -- The reward is the bridge's own: the change in the curriculum score (Observation.score.score)
 -- per step, as PySC2's MiniGame uses it (score_index 0); the map's timer ends the episode.
 -- Play it: bot-host --plugin sc2 --scenario scenarios/sc2/MoveToBeacon.lua --agent scripted
