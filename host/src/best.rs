@@ -2,8 +2,8 @@
 //!
 //! Where a trained checkpoint beats every scripted bot of a bridge (Deep Line Wars, whose
 //! `expert` loses to random play under the default rules; ELF Mini-RTS), that checkpoint is
-//! compiled into the binary (`agents/best/<bridge>.safetensors`, each with the command that
-//! trained it and its results in `agents/best/README.md`) and `best` means it. It was trained
+//! compiled into the binary (`host/best/<bridge>.safetensors`, each with the command that
+//! trained it and its results in `host/best/README.md`) and `best` means it. It was trained
 //! for one spec: when the options make another one (another map, another action set), `best`
 //! falls back to the bridge's own `describe().best`, and says so. Elsewhere `best` is the
 //! bridge's `describe().best`.
@@ -13,7 +13,7 @@ use std::path::PathBuf;
 use bot_host_sdk::EnvSpec;
 
 /// Checkpoints shipped as `best`, by bridge name.
-const SHIPPED: &[(&str, &[u8])] = &[];
+const SHIPPED: &[(&str, &[u8])] = &[("linewars", include_bytes!("../best/linewars.safetensors"))];
 
 /// The bytes of the checkpoint shipped as `best` for `bridge`, if any.
 pub fn shipped(bridge: &str) -> Option<&'static [u8]> {

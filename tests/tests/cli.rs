@@ -264,3 +264,48 @@ fn bot_against_bot_games_need_no_host_slot() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(summary(&o)["episodes"], 2);
 }
+
+/// Protects `best` under the default rules: on Deep Line Wars, where the bridge's `expert`
+/// loses to random play, `best` is the checkpoint shipped in the binary, and it beats random
+/// in either seat (50-game figures are in host/best/README.md). With another map the spec
+/// differs, the checkpoint cannot play, and `best` falls back to the bridge's bot, saying so.
+#[test]
+fn best_on_linewars_is_the_shipped_checkpoint_and_beats_random() {
+    for seat in ["0", "1"] {
+        let o = run(&[
+            "play",
+            "--plugin",
+            "linewars",
+            "--agent",
+            "best",
+            "--opponent",
+            "random",
+            "--seat",
+            seat,
+            "--episodes",
+            "20",
+            "--json",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let s = summary(&o);
+        assert!(s["wins"].as_u64().unwrap() >= 18, "seat {seat}: {s}");
+    }
+    let o = run(&[
+        "play",
+        "--plugin",
+        "linewars",
+        "--map",
+        "12x11",
+        "--agent",
+        "best",
+        "--episodes",
+        "1",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("p0=expert (bridge)"), "{}", stdout(&o));
+    assert!(
+        stderr(&o).contains("so best is the bridge's own"),
+        "{}",
+        stderr(&o)
+    );
+}

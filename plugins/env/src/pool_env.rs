@@ -203,7 +203,10 @@ impl<P: RawPool> PoolEnv<P> {
             self.ret[row] += f64::from(b.reward[row]);
             self.cost[row] += f64::from(b.cost[row]);
             let p = self.row_players[slot];
-            self.taken[row * self.alen..(row + 1) * self.alen].copy_from_slice(b.taken(env, p));
+            copy_small(
+                &mut self.taken[row * self.alen..(row + 1) * self.alen],
+                b.taken(env, p),
+            );
         }
         if !(term || trunc) {
             return false;
@@ -227,6 +230,17 @@ impl<P: RawPool> PoolEnv<P> {
             });
         }
         true
+    }
+}
+
+/// `dst.copy_from_slice(src)` without a `memcpy` call for the one-value rows of global
+/// actions (the common case, on the per-step path of the cheapest games).
+#[inline]
+fn copy_small(dst: &mut [i32], src: &[i32]) {
+    if let ([d], [s]) = (&mut *dst, src) {
+        *d = *s;
+    } else {
+        dst.copy_from_slice(src);
     }
 }
 
@@ -282,11 +296,15 @@ impl<P: RawPool> VecEnv for PoolEnv<P> {
     }
 
     fn step(&mut self, actions: &[i32]) -> Result<(), BridgeError> {
+        // Only the rows that ended last step have an outcome and flags to clear (every env
+        // stepped now books its flags anew); this keeps a cheap env's step cheap.
+        for r in &self.finished {
+            self.outcomes[r.row] = RowOutcome::Running;
+            self.flags[r.env] = (false, false);
+        }
         self.started.clear();
         self.finished.clear();
         self.finals.clear();
-        self.outcomes.fill(RowOutcome::Running);
-        self.flags.fill((false, false));
         if self.ids.is_empty() {
             return Ok(());
         }

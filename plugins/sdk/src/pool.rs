@@ -7,7 +7,7 @@ use std::ops::Range;
 use crate::abi::{ACTION_DELEGATE, ACTION_UNKNOWN};
 use crate::out::{EnvOut, EventSink, Planes};
 use crate::rng::mix_seed;
-use crate::spec::{Dtype, EnvSpec, SlotDriver};
+use crate::spec::{Dtype, EnvSpec};
 use crate::{Bridge, BridgeError, Config, Event};
 
 /// A bridge plus the sizes every call is checked against.
@@ -27,10 +27,11 @@ pub(crate) struct PoolCore<B> {
     /// Player slots (all drivers) per env, and the player of each host row.
     players: usize,
     row_players: Vec<usize>,
-    /// Per host row: whether a stand-in bot may play it.
+    /// Per host row: whether a stand-in bot may play it; and whether any row may.
     row_stand_in: Vec<bool>,
-    /// Per player slot: whether a bridge bot drives it (and must report what it played).
-    bot_players: Vec<bool>,
+    any_stand_in: bool,
+    /// Per player slot: its host row, if the host drives it.
+    player_rows: Vec<Option<usize>>,
     auto_reset: bool,
     /// The seed of each env's current episode, for auto-reset.
     seeds: Vec<u64>,
@@ -95,20 +96,19 @@ impl<B: Bridge> PoolCore<B> {
         let row_players: Vec<usize> = (0..host_slots)
             .map(|r| spec.host_slot_player(r).unwrap_or(r))
             .collect();
-        let row_stand_in = row_players
+        let row_stand_in: Vec<bool> = row_players
             .iter()
             .map(|&p| config.stand_in(p).is_some())
             .collect();
-        let bot_players = spec
-            .players
-            .iter()
-            .map(|p| matches!(p.driver, SlotDriver::Bridge(_)))
+        let player_rows = (0..spec.players.len())
+            .map(|p| row_players.iter().position(|&q| q == p))
             .collect();
         Ok(PoolCore {
             players: spec.players.len(),
             row_players,
+            any_stand_in: row_stand_in.contains(&true),
             row_stand_in,
-            bot_players,
+            player_rows,
             num_envs,
             host_slots,
             planes_f32: spec.planes.dtype == Dtype::F32,
@@ -219,6 +219,10 @@ impl<B: Bridge> PoolCore<B> {
     /// Every value of every row in range, except delegated rows, which only a slot with a
     /// stand-in may send.
     fn check_actions(&self, acts: &[i32], env: usize) -> Result<(), BridgeError> {
+        // The common case first; the row by row pass below also words a refusal precisely.
+        if !self.any_stand_in && check_actions(&self.nvec, acts, env, 0).is_ok() {
+            return Ok(());
+        }
         let a = self.action_row;
         for (slot, row) in acts.chunks(a.max(1)).enumerate() {
             if row.first() == Some(&ACTION_DELEGATE) {
@@ -240,11 +244,17 @@ impl<B: Bridge> PoolCore<B> {
     /// the bridge says what its bots chose.
     fn prefill_taken(&self, acts: &[i32], taken: &mut [i32]) {
         let a = self.action_row;
-        taken.fill(ACTION_UNKNOWN);
-        for (slot, row) in acts.chunks(a.max(1)).enumerate() {
-            if row.first() != Some(&ACTION_DELEGATE) {
-                let p = self.row_players[slot];
-                taken[p * a..(p + 1) * a].copy_from_slice(row);
+        for (p, dst) in taken.chunks_mut(a.max(1)).enumerate() {
+            let sent = self.player_rows[p]
+                .map(|slot| &acts[slot * a..(slot + 1) * a])
+                .filter(|row| row.first() != Some(&ACTION_DELEGATE));
+            // One-value rows (global actions) without `memcpy`/`memset` calls: this runs for
+            // every player of every env on every step.
+            match (sent, &mut *dst) {
+                (Some([v]), [d]) => *d = *v,
+                (None, [d]) => *d = ACTION_UNKNOWN,
+                (Some(row), _) => dst.copy_from_slice(row),
+                (None, _) => dst.fill(ACTION_UNKNOWN),
             }
         }
     }
@@ -252,6 +262,9 @@ impl<B: Bridge> PoolCore<B> {
     /// After a step: every delegated row was played by its stand-in, who reported a legal
     /// action in the host's encoding.
     fn check_taken(&self, acts: &[i32], taken: &[i32], env: usize) -> Result<(), BridgeError> {
+        if !self.any_stand_in {
+            return Ok(());
+        }
         let a = self.action_row;
         for (slot, row) in acts.chunks(a.max(1)).enumerate() {
             if row.first() == Some(&ACTION_DELEGATE) {
@@ -264,7 +277,6 @@ impl<B: Bridge> PoolCore<B> {
                 })?;
             }
         }
-        let _ = &self.bot_players;
         Ok(())
     }
 
