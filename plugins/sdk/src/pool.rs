@@ -171,6 +171,7 @@ impl<B: Bridge> PoolCore<B> {
             self.seeds[env] = seed;
             self.live[env] = false;
             let mut o = env_out(self.layout(), s, env);
+            o.taken.fill(ACTION_UNKNOWN);
             self.bridge.reset(env, seed, &mut o)?;
             self.live[env] = true;
         }
@@ -321,8 +322,9 @@ fn env_out<'s>(l: Layout, s: &'s mut Slices<'_>, env: usize) -> EnvOut<'s> {
     s.terminated[env] = 0;
     s.truncated[env] = 0;
     s.event_counts[env] = 0;
+    // Not cleared here: a step's `prefill_taken` writes every value of it (on a per-cell game
+    // that is thousands of values an env, so it is written once), and a reset clears it.
     let taken = &mut s.taken[rows(env, l.players * l.action_row)];
-    taken.fill(ACTION_UNKNOWN);
     EnvOut {
         players: l.players,
         action_len: l.action_row,
