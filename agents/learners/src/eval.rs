@@ -42,16 +42,6 @@ pub fn evaluate_slots(
 
 /// Play until `episodes` counted rows have finished (every row, or slot 0's rows when
 /// `all_rows` is false); the rows, by episode index and row.
-pub fn episodes(
-    agents: &mut [&mut dyn Agent],
-    env: &mut dyn VecEnv,
-    episodes: usize,
-    seed: u64,
-    all_rows: bool,
-) -> Result<Vec<EpisodeRow>, LearnError> {
-    run(agents, env, episodes, seed, all_rows)
-}
-
 fn run(
     agents: &mut [&mut dyn Agent],
     env: &mut dyn VecEnv,
