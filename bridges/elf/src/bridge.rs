@@ -133,7 +133,7 @@ impl Bridge for ElfBridge {
                           actions and its AI_SIMPLE / AI_HIT_AND_RUN opponents"
                     .into(),
             bots: BOT_NAMES.iter().map(|s| s.to_string()).collect(),
-            best: "hitandrun".into(),
+            best: "rangerush".into(),
             maps: vec!["generated".into()],
             options: bot_host_sdk::options::describe(OPTIONS),
         }

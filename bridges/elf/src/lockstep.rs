@@ -29,7 +29,7 @@ impl Player {
         match name {
             "random" => Some(Player::Recorded),
             _ => BotKind::from_name(name)
-                .filter(|k| *k != BotKind::Random)
+                .filter(|k| matches!(k, BotKind::Simple | BotKind::HitAndRun))
                 .map(Player::Bot),
         }
     }

@@ -1,8 +1,9 @@
 //! A game with its two seats: who decides for each player and when (docs/games.md §3.5).
 //!
 //! A host seat decides once per [`Match::step`], at the first of its `frame_skip` ticks;
-//! `simple` and `hitandrun` decide every `bot_frame_skip` ticks, `random` every `frame_skip`
-//! ticks (tick % N == 0, as ELF's `NeedAct`). Within a tick the players decide in game order.
+//! the rule bots (`simple`, `hitandrun`, `rangerush`) decide every `bot_frame_skip` ticks,
+//! `random` every `frame_skip` ticks (tick % N == 0, as ELF's `NeedAct`). Within a tick the
+//! players decide in game order.
 
 use bot_host_sdk::Rng;
 use bot_host_sdk::rng::mix_seed;
@@ -32,7 +33,7 @@ pub struct MatchConfig {
     pub seats: [Seat; NUM_PLAYERS],
     /// Ticks per host decision (and the `random` bot's decision interval).
     pub frame_skip: i32,
-    /// Decision interval of `simple` and `hitandrun`.
+    /// Decision interval of the rule bots (`simple`, `hitandrun`, `rangerush`).
     pub bot_frame_skip: i32,
     /// The rule actor sees every enemy unit and knows the enemy base (ELF's partial cheat).
     pub cheat: bool,

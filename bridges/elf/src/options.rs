@@ -48,7 +48,7 @@ pub const OPTIONS: &[OptionDef] = &[
     OptionDef::new(
         "bot_frame_skip",
         Kind::int(20, 1, TICKS),
-        "`simple` and `hitandrun` decide every N ticks (ELF trains against AI_SIMPLE with 20)",
+        "`simple`, `hitandrun` and `rangerush` decide every N ticks (ELF trains against AI_SIMPLE with 20)",
     ),
     OptionDef::new(
         "max_tick",
@@ -240,7 +240,7 @@ mod tests {
             ),
             (
                 r#"{"backup": "rusher"}"#,
-                "option `backup` = \"rusher\": expected choice simple | hitandrun | random",
+                "option `backup` = \"rusher\": expected choice simple | hitandrun | random | rangerush",
             ),
             (
                 r#"{"latest_start": 40000}"#,

@@ -61,8 +61,8 @@ fn default_spec_is_a_learner_against_simple() {
     assert_eq!(s.max_episode_steps, Some(601)); // ticks 0..=30 000, 50 a step
     assert_eq!(s.render.map(|r| (r.width, r.height)), Some((320, 320)));
     let d = <ElfBridge as bot_host_sdk::Bridge>::describe();
-    assert_eq!(d.bots, vec!["simple", "hitandrun", "random"]);
-    assert_eq!(d.best, "hitandrun");
+    assert_eq!(d.bots, vec!["simple", "hitandrun", "random", "rangerush"]);
+    assert_eq!(d.best, "rangerush");
     let names: Vec<&str> = d.options.iter().map(|o| o.name.as_str()).collect();
     assert_eq!(names.len(), 15);
     for (name, default) in [
@@ -331,7 +331,7 @@ fn bad_options_players_and_maps_are_refused_with_names() {
     assert!(err(r#"{"options":{"fow":"yes"}}"#).contains("fow"));
     let e = err(r#"{"players":["host","rusher"]}"#);
     assert!(
-        e.contains("rusher") && e.contains("simple, hitandrun, random"),
+        e.contains("rusher") && e.contains("simple, hitandrun, random, rangerush"),
         "{e}"
     );
     assert!(err(r#"{"players":["host"]}"#).contains("2 player slots"));
@@ -478,7 +478,7 @@ fn bad_curriculum_options_are_refused_with_names() {
     assert!(err(r#"{"options":{"latest_start_decay":1.5}}"#).contains("latest_start_decay"));
     let e = err(r#"{"options":{"backup":"rusher"}}"#);
     assert!(
-        e.contains("rusher") && e.contains("simple | hitandrun | random"),
+        e.contains("rusher") && e.contains("simple | hitandrun | random | rangerush"),
         "{e}"
     );
 }

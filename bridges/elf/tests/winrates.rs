@@ -55,6 +55,10 @@ fn play_by(a: BotKind, b: BotKind, bot_frame_skip: i32, mask: MaskKind, rules: R
 const ELF_HITANDRUN_VS_SIMPLE: f64 = 0.804;
 const ELF_SIMPLE_VS_UNIFORM: f64 = 0.821;
 const ELF_HITANDRUN_VS_UNIFORM: f64 = 0.791;
+/// `rangerush`'s long-run rates (see [`rangerush_beats_every_other_bot`]).
+const RANGERUSH_VS_RANDOM: f64 = 0.864;
+const RANGERUSH_VS_HITANDRUN: f64 = 0.597;
+const RANGERUSH_VS_SIMPLE: f64 = 0.871;
 /// Allowed distance from a long-run rate over 100 games.
 const BAND: f64 = 0.10;
 
@@ -120,6 +124,22 @@ fn bots_beat_random(mask: MaskKind, hitandrun_rate: f64, simple_rate: f64) {
         &play(BotKind::Simple, BotKind::Random, 20, mask),
         simple_rate,
     );
+}
+
+/// `rangerush` (a bot-host addition, the `best`) is stronger than ELF's two bots: it beats
+/// `random`, `hitandrun` and `simple` (every 20 ticks, default rules and mask), each near its
+/// long-run rate over 2 500 games (`ELF_GAMES=2500`).
+#[test]
+fn rangerush_beats_every_other_bot() {
+    for (opponent, rate) in [
+        (BotKind::Random, RANGERUSH_VS_RANDOM),
+        (BotKind::HitAndRun, RANGERUSH_VS_HITANDRUN),
+        (BotKind::Simple, RANGERUSH_VS_SIMPLE),
+    ] {
+        let t = play(BotKind::RangeRush, opponent, 20, MaskKind::Effective);
+        near(&t, rate);
+        assert!(t.rate() > 0.5, "{t:?}");
+    }
 }
 
 /// Without the cheat the bots only know what they see (and guess the enemy corner): most games

@@ -1,8 +1,10 @@
-//! Built-in players: ELF's two rule-based opponents and a uniform random player
-//! (docs/games.md §3.5). Each decides every its own number of ticks.
+//! Built-in players: ELF's two rule-based opponents, a uniform random player (docs/games.md
+//! §3.5) and `rangerush`, a stronger rule bot of bot-host's own. Each decides every its own
+//! number of ticks.
 
 mod hitandrun;
 mod random;
+mod rangerush;
 mod simple;
 
 use bot_host_sdk::Rng;
@@ -15,10 +17,11 @@ use crate::game::Game;
 
 pub use hitandrun::hit_and_run_state;
 pub use random::pick_uniform;
+pub use rangerush::range_rush_state;
 pub use simple::simple_state;
 
 /// Names accepted in `players` / `--opponent`.
-pub const BOT_NAMES: [&str; 3] = ["simple", "hitandrun", "random"];
+pub const BOT_NAMES: [&str; 4] = ["simple", "hitandrun", "random", "rangerush"];
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BotKind {
@@ -28,6 +31,9 @@ pub enum BotKind {
     HitAndRun,
     /// Uniform over the actions legal under the "effective" mask.
     Random,
+    /// A bot-host addition: five workers, range units, attack once its army matches the
+    /// enemy's (`rangerush.rs`).
+    RangeRush,
 }
 
 impl BotKind {
@@ -36,6 +42,7 @@ impl BotKind {
             "simple" => Some(BotKind::Simple),
             "hitandrun" => Some(BotKind::HitAndRun),
             "random" => Some(BotKind::Random),
+            "rangerush" => Some(BotKind::RangeRush),
             _ => None,
         }
     }
@@ -45,6 +52,7 @@ impl BotKind {
             BotKind::Simple => "simple",
             BotKind::HitAndRun => "hitandrun",
             BotKind::Random => "random",
+            BotKind::RangeRush => "rangerush",
         }
     }
 }
@@ -104,6 +112,10 @@ pub fn bot_decide(
         }
         BotKind::HitAndRun => {
             let s = hit_and_run_state(&actor.pre);
+            (s, host_action(&s))
+        }
+        BotKind::RangeRush => {
+            let s = range_rush_state(&actor.pre);
             (s, host_action(&s))
         }
         BotKind::Random => {
