@@ -104,7 +104,9 @@ impl EnvRunner {
         }
         out.episodes.extend_from_slice(self.env.finished());
         out.taken.clear();
-        out.taken.extend_from_slice(self.env.taken());
+        for r in 0..self.rows {
+            out.taken.extend_from_slice(self.env.taken(r));
+        }
         Ok(())
     }
 }

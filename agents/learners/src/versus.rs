@@ -132,12 +132,9 @@ impl Versus {
                 }
             }
         }
-        let a = self.spec.action.len();
-        let taken = self.env.taken();
         self.taken.clear();
         for e in 0..self.envs {
-            self.taken
-                .extend_from_slice(&taken[2 * e * a..(2 * e + 1) * a]);
+            self.taken.extend_from_slice(self.env.taken(2 * e));
         }
         self.live_rows.clear();
         self.live_rows.extend(
@@ -235,8 +232,9 @@ impl VecEnv for Versus {
         self.env.outcome(2 * row)
     }
 
-    fn taken(&self) -> &[i32] {
-        &self.taken
+    fn taken(&self, row: usize) -> &[i32] {
+        let a = self.spec.action.len();
+        &self.taken[row * a..(row + 1) * a]
     }
 
     fn finished(&self) -> &[EpisodeRow] {

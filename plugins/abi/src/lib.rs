@@ -100,7 +100,8 @@ pub mod event_kind {
     pub const RESOURCE_GATHERED: u32 = 4;
     pub const BUILDING_DONE: u32 = 5;
     pub const HAZARD_TOUCHED: u32 = 6;
-    /// `player` is the winner's slot, or -1 for a draw.
+    /// `player` is the winner's slot, or -1 for a draw. Sent with the episode's last step (the
+    /// one that sets `terminated` or `truncated`), where the host reads it.
     pub const GAME_OVER: u32 = 7;
     /// A player lost health / lives (`value` = amount).
     pub const LIFE_LOST: u32 = 8;

@@ -273,7 +273,7 @@ fn play<P: RawPool>(
         }
         if let Some(d) = delegating {
             for &row in live.iter().filter(|r| *r % slots == d) {
-                let t = &env.taken()[row * len..(row + 1) * len];
+                let t = env.taken(row);
                 let nvec = &spec.action.nvec;
                 if let Some((i, &a)) = t
                     .iter()

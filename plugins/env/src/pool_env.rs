@@ -28,7 +28,6 @@ pub struct PoolEnv<P> {
     pool: P,
     plan: Episodes,
     slots: usize,
-    alen: usize,
     /// The player slot (game order) of each host slot.
     row_players: Vec<usize>,
     // Per env.
@@ -45,7 +44,8 @@ pub struct PoolEnv<P> {
     ret: Vec<f64>,
     cost: Vec<f64>,
     outcomes: Vec<RowOutcome>,
-    taken: Vec<i32>,
+    /// The last step's played actions of the envs reset within it (a reset clears them).
+    kept_taken: Vec<i32>,
     // The live envs and rows, ascending.
     ids: Vec<u32>,
     live_rows: Vec<usize>,
@@ -67,7 +67,6 @@ impl<P: RawPool> PoolEnv<P> {
         let spec = pool.spec();
         let n = pool.num_envs();
         let slots = spec.host_slots();
-        let alen = spec.action.len();
         let rows = n * slots;
         PoolEnv {
             row_players: (0..slots)
@@ -75,7 +74,6 @@ impl<P: RawPool> PoolEnv<P> {
                 .collect(),
             plan: Episodes::Endless { seed: 0 },
             slots,
-            alen,
             live: vec![false; n],
             seeds: vec![0; n],
             index: vec![0; n],
@@ -86,7 +84,7 @@ impl<P: RawPool> PoolEnv<P> {
             ret: vec![0.0; rows],
             cost: vec![0.0; rows],
             outcomes: vec![RowOutcome::Running; rows],
-            taken: vec![bot_host_sdk::ACTION_UNKNOWN; rows * alen],
+            kept_taken: Vec::new(),
             ids: Vec::with_capacity(n),
             live_rows: Vec::with_capacity(rows),
             started: Vec::with_capacity(rows),
@@ -190,26 +188,23 @@ impl<P: RawPool> PoolEnv<P> {
         let b = self.pool.buffers();
         let s = self.slots;
         self.steps[env] += 1;
+        let (term, trunc) = (b.terminated[env] != 0, b.truncated[env] != 0);
+        self.flags[env] = (term, trunc);
+        for row in env * s..(env + 1) * s {
+            self.ret[row] += f64::from(b.reward[row]);
+            self.cost[row] += f64::from(b.cost[row]);
+        }
+        if !(term || trunc) {
+            return false;
+        }
+        // The winner comes with the last step (`event_kind::GAME_OVER`); only then is it read,
+        // so a running env's events are never scanned.
         if let Some(ev) = b
             .env_events(env)
             .iter()
             .find(|ev| ev.kind == event_kind::GAME_OVER)
         {
             self.winner[env] = Some(ev.player);
-        }
-        let (term, trunc) = (b.terminated[env] != 0, b.truncated[env] != 0);
-        self.flags[env] = (term, trunc);
-        for (slot, row) in (env * s..(env + 1) * s).enumerate() {
-            self.ret[row] += f64::from(b.reward[row]);
-            self.cost[row] += f64::from(b.cost[row]);
-            let p = self.row_players[slot];
-            copy_small(
-                &mut self.taken[row * self.alen..(row + 1) * self.alen],
-                b.taken(env, p),
-            );
-        }
-        if !(term || trunc) {
-            return false;
         }
         for (slot, row) in (env * s..(env + 1) * s).enumerate() {
             let player = self.row_players[slot];
@@ -230,17 +225,6 @@ impl<P: RawPool> PoolEnv<P> {
             });
         }
         true
-    }
-}
-
-/// `dst.copy_from_slice(src)` without a `memcpy` call for the one-value rows of global
-/// actions (the common case, on the per-step path of the cheapest games).
-#[inline]
-fn copy_small(dst: &mut [i32], src: &[i32]) {
-    if let ([d], [s]) = (&mut *dst, src) {
-        *d = *s;
-    } else {
-        dst.copy_from_slice(src);
     }
 }
 
@@ -313,6 +297,7 @@ impl<P: RawPool> VecEnv for PoolEnv<P> {
         self.reset_seeds.clear();
         self.kept.clear();
         self.kept_flags.clear();
+        self.kept_taken.clear();
         let mut went_idle = false;
         for k in 0..self.ids.len() {
             let env = self.ids[k] as usize;
@@ -329,11 +314,15 @@ impl<P: RawPool> VecEnv for PoolEnv<P> {
                 &mut self.finals,
             );
             keep(b, &batch, env, slots, kept, kept_flags, finals);
+            let range = b.env_taken(env);
+            let taken_len = range.len();
+            self.kept_taken.extend_from_slice(&b.taken[range]);
             self.turn_over(env);
             if self.reset_ids.len() == before {
                 // Idle from now on: nothing overwrites its outputs.
                 self.kept.truncate(self.kept.len() - slots);
                 self.kept_flags.pop();
+                self.kept_taken.truncate(self.kept_taken.len() - taken_len);
                 went_idle = true;
             }
         }
@@ -347,6 +336,9 @@ impl<P: RawPool> VecEnv for PoolEnv<P> {
                 for (k, r) in (env * s..(env + 1) * s).enumerate() {
                     (b.reward[r], b.cost[r]) = self.kept[i * s + k];
                 }
+                let range = b.env_taken(env);
+                let n = range.len();
+                b.taken[range].copy_from_slice(&self.kept_taken[i * n..(i + 1) * n]);
             }
         }
         if went_idle {
@@ -371,8 +363,11 @@ impl<P: RawPool> VecEnv for PoolEnv<P> {
         &self.pool.buffers().cost
     }
 
-    fn taken(&self) -> &[i32] {
-        &self.taken
+    fn taken(&self, row: usize) -> &[i32] {
+        let slot = row % self.slots;
+        self.pool
+            .buffers()
+            .taken(self.env_of(row), self.row_players[slot])
     }
 
     fn done(&self, row: usize) -> (bool, bool) {

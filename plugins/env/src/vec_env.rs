@@ -82,9 +82,9 @@ pub trait VecEnv {
     fn rewards(&self) -> &[f32];
     fn costs(&self) -> &[f32];
 
-    /// Per row (`rows * spec.action.len()` values): the action the row played on the last
-    /// step: what it sent, or what its stand-in bot chose for it.
-    fn taken(&self) -> &[i32];
+    /// The action row `row` played on the last step (`spec.action.len()` values): what it
+    /// sent, or what its stand-in bot chose for it. A view, never a copy.
+    fn taken(&self, row: usize) -> &[i32];
 
     /// Whether row `row`'s episode ended on the last step (terminated, truncated).
     fn done(&self, row: usize) -> (bool, bool);

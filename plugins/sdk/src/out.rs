@@ -106,6 +106,7 @@ impl EnvOut<'_> {
     ///
     /// # Panics
     /// During a reset (nothing is played then), or for a player out of range.
+    #[inline]
     pub fn taken(&mut self, player: usize) -> &mut [i32] {
         assert!(
             !self.taken.is_empty(),
@@ -119,14 +120,17 @@ impl EnvOut<'_> {
         &mut self.taken[player * a..(player + 1) * a]
     }
 
+    #[inline]
     pub fn set_terminated(&mut self, value: bool) {
         *self.terminated = value as u8;
     }
 
+    #[inline]
     pub fn set_truncated(&mut self, value: bool) {
         *self.truncated = value as u8;
     }
 
+    #[inline]
     pub fn is_done(&self) -> bool {
         *self.terminated != 0 || *self.truncated != 0
     }

@@ -409,6 +409,18 @@ fn reset_out<'o>(
 
 /// `acts` starts at position `first` of the env's action rows (for the message).
 fn check_actions(nvec: &[u32], acts: &[i32], env: usize, first: usize) -> Result<(), BridgeError> {
+    // The common case in one branch-free pass (a negative value casts to a huge u32, and no
+    // `%` per value: on a per-cell game a row holds thousands); the loop below finds the
+    // culprit.
+    let all_in_range = acts.chunks(nvec.len().max(1)).fold(true, |ok, chunk| {
+        chunk
+            .iter()
+            .zip(nvec)
+            .fold(ok, |ok, (&a, &n)| ok & ((a as u32) < n))
+    });
+    if all_in_range {
+        return Ok(());
+    }
     for (i, &a) in acts.iter().enumerate() {
         let n = nvec[i % nvec.len()];
         if a < 0 || a as u32 >= n {

@@ -169,6 +169,7 @@ impl PoolBuffers {
     }
 
     /// The events env `env` produced in the last call (those that fit the capacity).
+    #[inline]
     pub fn env_events(&self, env: usize) -> &[Event] {
         let n = (self.event_counts[env] as usize).min(self.events_per_env);
         &self.events[env * self.events_per_env..env * self.events_per_env + n]
@@ -184,9 +185,16 @@ impl PoolBuffers {
     }
 
     /// The action player slot `player` of env `env` played on the last step.
+    #[inline]
     pub fn taken(&self, env: usize, player: usize) -> &[i32] {
         let at = (env * self.players + player) * self.action_len;
         &self.taken[at..at + self.action_len]
+    }
+
+    /// Every player slot's action of env `env` on the last step, player by player.
+    pub fn env_taken(&self, env: usize) -> std::ops::Range<usize> {
+        let n = self.players * self.action_len;
+        env * n..(env + 1) * n
     }
 
     /// The agent's view of the current observations and masks.
