@@ -127,10 +127,11 @@ pub fn write_planes(game: &Game, me: usize, layout: PlaneLayout, out: &mut [f32]
     let plane = |c: usize, i: usize| c * hw + i;
     match layout {
         PlaneLayout::OneHot => {
-            out.fill(0.0);
-            for (i, k) in t.kind.iter().enumerate() {
-                out[plane(k.code() as usize - 1, i)] = 1.0;
-            }
+            // The tile kinds are kept one-hot by the terrain (a copy, not a pass over the
+            // tiles); the unit planes start at zero.
+            let kinds = t.kind_planes();
+            out[..kinds.len()].copy_from_slice(kinds);
+            out[kinds.len()..].fill(0.0);
         }
         PlaneLayout::Original => {
             out[..hw]

@@ -1,8 +1,8 @@
 //! Random play never panics (the original segfaults on some action sequences) and keeps the
 //! engine's invariants: hit points within 0..=max, resources never negative, food used within
-//! the food limit, unit bookkeeping and tile occupancy consistent.
+//! the food limit, unit bookkeeping, tile occupancy and the one-hot kind planes consistent.
 
-use deeprts::engine::{Action, Game, GameConfig, Map, NONE, UnitKind, UnitState};
+use deeprts::engine::{Action, Game, GameConfig, Map, NONE, TILE_KINDS, UnitKind, UnitState};
 use proptest::prelude::*;
 
 fn check_invariants(g: &Game) -> Result<(), TestCaseError> {
@@ -32,6 +32,21 @@ fn check_invariants(g: &Game) -> Result<(), TestCaseError> {
         }
     }
     prop_assert_eq!(t.occupant.iter().filter(|&&o| o != NONE).count(), occupied);
+    // The one-hot kind planes the observation copies agree with the kinds (tiles that were
+    // harvested empty turned into grass in both).
+    let n = t.len();
+    for (i, k) in t.kind.iter().enumerate() {
+        for c in 0..TILE_KINDS {
+            let want = f32::from(u8::from(c + 1 == k.code() as usize));
+            prop_assert_eq!(
+                t.kind_planes()[c * n + i],
+                want,
+                "kind plane {} at tile {}",
+                c,
+                i
+            );
+        }
+    }
     for (i, p) in g.players().iter().enumerate() {
         prop_assert!(
             p.gold >= 0 && p.lumber >= 0 && p.stone >= 0,

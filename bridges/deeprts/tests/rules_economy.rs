@@ -106,10 +106,12 @@ fn a_depleted_tile_turns_into_grass_and_the_worker_moves_on() {
     g.set_resources(4, 4, 3);
     g.do_action(0, Action::Harvest);
     ticks(&mut g, 16);
-    assert_eq!(
-        g.terrain().kind[g.terrain().idx(4, 4) as usize],
-        TileKind::Grass
-    );
+    let t = g.terrain();
+    let i = t.idx(4, 4) as usize;
+    assert_eq!(t.kind[i], TileKind::Grass);
+    // The one-hot kind planes (the observation's first planes) turned with it.
+    let plane = |k: TileKind| t.kind_planes()[(k.code() as usize - 1) * t.len() + i];
+    assert_eq!((plane(TileKind::Gold), plane(TileKind::Grass)), (0.0, 1.0));
     assert_eq!(g.unit(p).carry[0], 3);
     ticks(&mut g, 5);
     assert_eq!(

@@ -102,11 +102,10 @@ impl DeepRts {
 /// `seed13` encoding at all. In the rare state where all 13 would act, no index does
 /// nothing; index 0 (MoveLeft) is reported then.
 fn host_index(game: &Game, p: usize, a: Action, set: ActionSet) -> i32 {
-    let acts = set.actions();
-    let i = acts
-        .iter()
-        .position(|&x| x == a)
-        .unwrap_or_else(|| acts.iter().position(|&x| !game.is_legal(p, x)).unwrap_or(0));
+    let i = set.index_of(a).unwrap_or_else(|| {
+        let acts = set.actions();
+        acts.iter().position(|&x| !game.is_legal(p, x)).unwrap_or(0)
+    });
     i as i32
 }
 
@@ -249,7 +248,7 @@ impl Bridge for DeepRts {
                 out.taken(p)[0] = host_index(&e.game, p, a, set);
             }
             if !e.game.do_action(p, a) {
-                let idx = set.actions().iter().position(|&x| x == a).unwrap_or(0);
+                let idx = set.index_of(a).unwrap_or(0);
                 out.events.push(Event {
                     kind: event_kind::ACTION_FAILED,
                     player: p as i32,

@@ -117,6 +117,22 @@ const MOVE_DELTAS: [[(i8, i8); 8]; 2] = {
 };
 
 /// The action space offered to an agent.
+const NOT_IN_SET: u8 = u8::MAX;
+
+/// By action id: the action's index in `set`, or [`NOT_IN_SET`].
+const fn inverse(set: &[Action]) -> [u8; 17] {
+    let mut t = [NOT_IN_SET; 17];
+    let mut i = 0;
+    while i < set.len() {
+        t[set[i].id() as usize] = i as u8;
+        i += 1;
+    }
+    t
+}
+
+const FULL16_INDEX: [u8; 17] = inverse(&Action::ALL);
+const SEED13_INDEX: [u8; 17] = inverse(&SEED13);
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ActionSet {
     /// All 16 actions, index = id − 1 (the default).
@@ -153,6 +169,18 @@ impl ActionSet {
 
     pub fn len(self) -> usize {
         self.actions().len()
+    }
+
+    /// `a`'s index in this set, if the set has it (one table lookup).
+    pub fn index_of(self, a: Action) -> Option<usize> {
+        let table = match self {
+            ActionSet::Full16 => &FULL16_INDEX,
+            ActionSet::Seed13 => &SEED13_INDEX,
+        };
+        match table[a.id() as usize] {
+            NOT_IN_SET => None,
+            i => Some(i as usize),
+        }
     }
 
     pub fn is_empty(self) -> bool {

@@ -291,7 +291,8 @@ impl Game {
         });
         let depleted = left - amount <= 0;
         if depleted {
-            self.terrain.kind[target as usize] = super::map::TileKind::Grass;
+            self.terrain
+                .set_kind(target as usize, super::map::TileKind::Grass);
             // Move on to the nearest harvestable tile now (the GO phase finds it).
             self.units[slot as usize].harvest_phase = GO;
         }

@@ -19,6 +19,9 @@ pub enum TileKind {
     Lava = 9,
 }
 
+/// Number of [`TileKind`]s (codes 1..=`TILE_KINDS`).
+pub const TILE_KINDS: usize = 9;
+
 /// Resources a harvestable tile holds before it turns into grass (§1.5).
 pub const TILE_RESOURCES: u16 = 1000;
 

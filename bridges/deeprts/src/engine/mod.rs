@@ -23,7 +23,7 @@ use bot_host_sdk::Rng;
 pub use actions::{Action, ActionSet};
 pub use config::GameConfig;
 pub use events::{EventLog, GameEvent};
-pub use map::{Map, MapError, TileKind};
+pub use map::{Map, MapError, TILE_KINDS, TileKind};
 pub use pathfinding::PathFinder;
 pub use player::{Player, PlayerStats};
 pub use terrain::Terrain;

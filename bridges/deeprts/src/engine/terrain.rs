@@ -1,7 +1,7 @@
 //! The live tile grid of one game: terrain kinds (harvested tiles turn into grass), resources
 //! left, and which unit stands where. Searches here never allocate.
 
-use super::map::{Map, TILE_RESOURCES, TileKind};
+use super::map::{Map, TILE_KINDS, TILE_RESOURCES, TileKind};
 use super::units::NONE;
 
 /// The 8 neighbours in the fixed order every rule that scans neighbours uses; "the last
@@ -21,7 +21,13 @@ pub const NEIGHBOURS: [(i32, i32); 8] = [
 pub struct Terrain {
     pub width: i32,
     pub height: i32,
+    /// Each tile's kind. Written only by [`Terrain::reset`] and [`Terrain::set_kind`], which
+    /// keep [`Terrain::kind_planes`] in step with it.
     pub kind: Vec<TileKind>,
+    /// The kinds one-hot, a plane of `len()` values per kind (code − 1): 1.0 where the tile is
+    /// that kind. These are the first planes of the `onehot` observation, which copies them
+    /// instead of rebuilding them from `kind` on every step.
+    kind_planes: Vec<f32>,
     pub resources: Vec<u16>,
     /// Unit slot standing on each tile, or [`NONE`].
     pub occupant: Vec<u16>,
@@ -37,6 +43,7 @@ impl Terrain {
             width: map.width,
             height: map.height,
             kind: map.tiles.clone(),
+            kind_planes: vec![0.0; TILE_KINDS * n],
             resources: vec![0; n],
             occupant: vec![NONE; n],
             tile_x: (0..n).map(|i| (i as i32 % map.width) as i16).collect(),
@@ -48,10 +55,28 @@ impl Terrain {
 
     pub fn reset(&mut self, map: &Map) {
         self.kind.copy_from_slice(&map.tiles);
+        let n = self.kind.len();
+        self.kind_planes.fill(0.0);
+        for (i, k) in self.kind.iter().enumerate() {
+            self.kind_planes[(k.code() as usize - 1) * n + i] = 1.0;
+        }
         for (r, k) in self.resources.iter_mut().zip(&self.kind) {
             *r = if k.harvestable() { TILE_RESOURCES } else { 0 };
         }
         self.occupant.fill(NONE);
+    }
+
+    /// Turn tile `i` into `kind` (a depleted resource into grass).
+    pub fn set_kind(&mut self, i: usize, kind: TileKind) {
+        let n = self.kind.len();
+        self.kind_planes[(self.kind[i].code() as usize - 1) * n + i] = 0.0;
+        self.kind_planes[(kind.code() as usize - 1) * n + i] = 1.0;
+        self.kind[i] = kind;
+    }
+
+    /// [`Terrain::kind_planes`]: `TILE_KINDS` planes of `len()` values.
+    pub fn kind_planes(&self) -> &[f32] {
+        &self.kind_planes
     }
 
     #[inline]
