@@ -71,6 +71,41 @@ const HEAD12: [Command; 12] = [
     BuyUnit(0),
 ];
 
+/// Every command a set can hold, numbered as `dlw13` numbers them (0..13); `None` for a unit
+/// or tower type out of range.
+const fn code(c: Command) -> Option<usize> {
+    Some(match c {
+        CursorUp => 0,
+        CursorDown => 1,
+        CursorRight => 2,
+        CursorLeft => 3,
+        BuyUnit(k) if k < 4 => 4 + k as usize,
+        BuildTower(k) if k < 4 => 8 + k as usize,
+        NoOp => 12,
+        BuyUnit(_) | BuildTower(_) => return None,
+    })
+}
+
+const NOT_IN_SET: u8 = u8::MAX;
+
+/// By [`code`]: the command's index in `set`, or [`NOT_IN_SET`] (an index lookup instead of
+/// a search: bridge bots report their command on every step).
+const fn inverse(set: &[Command]) -> [u8; 13] {
+    let mut t = [NOT_IN_SET; 13];
+    let mut i = 0;
+    while i < set.len() {
+        if let Some(c) = code(set[i]) {
+            t[c] = i as u8;
+        }
+        i += 1;
+    }
+    t
+}
+
+const DLW13_INDEX: [u8; 13] = inverse(&DLW13);
+const SEED12_INDEX: [u8; 13] = inverse(&SEED12);
+const HEAD12_INDEX: [u8; 13] = inverse(&HEAD12);
+
 impl ActionSet {
     pub const NAMES: &'static [&'static str] = &["dlw13", "seed12", "head12"];
 
@@ -107,7 +142,15 @@ impl ActionSet {
 
     /// The index of `cmd` in this set, if it has one.
     pub fn index_of(self, cmd: Command) -> Option<usize> {
-        self.commands().iter().position(|&c| c == cmd)
+        let table = match self {
+            ActionSet::Dlw13 => &DLW13_INDEX,
+            ActionSet::Seed12 => &SEED12_INDEX,
+            ActionSet::Head12 => &HEAD12_INDEX,
+        };
+        match table[code(cmd)?] {
+            NOT_IN_SET => None,
+            i => Some(i as usize),
+        }
     }
 
     /// Human-readable names of the actions, in index order.
@@ -132,6 +175,30 @@ impl ActionSet {
     pub fn mask(self, game: &Game, p: usize, out: &mut [u8]) {
         for (m, &c) in out.iter_mut().zip(self.commands()) {
             *m = game.is_legal(p, c) as u8;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The lookup tables agree with a search of each set, for every command there is.
+    #[test]
+    fn index_of_is_the_position_in_the_set() {
+        let every = (0..4u8).flat_map(|k| [BuyUnit(k), BuildTower(k)]).chain([
+            CursorUp,
+            CursorDown,
+            CursorRight,
+            CursorLeft,
+            NoOp,
+            BuyUnit(4),
+        ]);
+        for set in [ActionSet::Dlw13, ActionSet::Seed12, ActionSet::Head12] {
+            for c in every.clone() {
+                let searched = set.commands().iter().position(|&x| x == c);
+                assert_eq!(set.index_of(c), searched, "{set:?} {c:?}");
+            }
         }
     }
 }

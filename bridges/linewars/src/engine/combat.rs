@@ -59,10 +59,15 @@ impl Game {
         let events = &mut self.events;
         let (me, opp) = pair_mut(&mut self.players, p);
         let targetable = |u: &Unit| !u.despawn || compat.overkill;
+        // The fixed rule scans a compact copy of the targetable units (oldest first) instead
+        // of every unit for every tower; a unit that dies (and may not be hit again) leaves it.
+        let targets = &mut self.targets;
+        targets.clear();
         let mut columns = 0u128;
         if !compat.reload_bug {
-            for u in opp.units.iter().filter(|u| targetable(u)) {
+            for (i, u) in opp.units.iter().enumerate().filter(|(_, u)| targetable(u)) {
                 columns |= 1 << u.x;
+                targets.push((i32::from(u.x), i32::from(u.y), i as u32));
             }
         }
         let reach = self.range_columns;
@@ -91,10 +96,11 @@ impl Game {
                 if t.reload > 0 || columns & column_window(t.x as i32, reach) == 0 {
                     continue;
                 }
-                target = opp
-                    .units
+                let (tx, ty) = (i32::from(t.x), i32::from(t.y));
+                target = targets
                     .iter()
-                    .position(|u| targetable(u) && in_range(t, u, rules.range_sq));
+                    .find(|&&(x, y, _)| (tx - x) * (tx - x) + (ty - y) * (ty - y) <= rules.range_sq)
+                    .map(|&(_, _, i)| i as usize);
                 if target.is_some() {
                     t.reload = tt.reload_period;
                 }
@@ -118,6 +124,9 @@ impl Game {
                     events.push(e);
                 }
                 u.despawn = true;
+                if !compat.overkill {
+                    targets.retain(|&(_, _, k)| k as usize != i);
+                }
             }
         }
     }

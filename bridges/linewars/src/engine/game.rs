@@ -118,6 +118,9 @@ pub struct Game {
     pub(crate) unit_grid: Vec<u8>,
     /// The largest column distance within tower range (3).
     pub(crate) range_columns: i32,
+    /// Scratch for `towers_fire`: the targetable enemy units as (x, y, index), rebuilt on
+    /// every call (no state: kept only so that the tick never allocates).
+    pub(crate) targets: Vec<(i32, i32, u32)>,
     pub(crate) outcome: Option<Outcome>,
     pub(crate) rng: GameRng,
     pub events: EventLog,
@@ -147,6 +150,7 @@ impl Game {
             tower_grid: vec![0; cells],
             unit_grid: vec![0; cells],
             range_columns: super::combat::range_columns(cfg.rules.range_sq),
+            targets: Vec::new(),
             outcome: None,
             rng: GameRng::new(0),
             events: EventLog::new(cfg.event_capacity),
