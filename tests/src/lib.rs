@@ -51,6 +51,7 @@ const PACKAGES: &[&str] = &[
     "linewars",
     "elf",
     "deeprts",
+    "microrts",
     "testkit-faulty",
     "testkit-wrong-magic",
     "testkit-wrong-abi",

@@ -389,6 +389,7 @@ impl Bridge for MicroRts {
                 "fallbacks": st.fallbacks,
                 "late_replies": st.late_replies,
                 "bad_lines": st.bad_lines,
+                "dropped": st.dropped,
                 "size_mismatches": self.size_mismatches,
                 "log": st.log,
             });

@@ -6,8 +6,18 @@
 //! and if no reply comes within the budget minus a margin it answers with a safe fallback
 //! (one-cycle NONE for every idle unit of ours) and counts it. Bad input is logged and never
 //! crashes the server; after a closed connection it accepts the next one.
+//!
+//! One engine is served at a time: a second engine that connects during a game waits in the
+//! listen queue (the kernel completes its TCP handshake; it gets `welcome` once the first
+//! connection closes). Every line is read under [`Limits`] ([`lines`]): an over-long line, or
+//! one that trickles in past its deadline, ends that connection (counted in
+//! `Stats::dropped`), and a line that is not text is counted and skipped.
 
-use std::io::{BufRead, BufReader, Write};
+mod lines;
+
+pub use lines::{Limits, LineError};
+
+use std::io::{BufReader, Write};
 use std::net::{TcpListener, TcpStream};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender, channel};
 use std::sync::{Arc, Mutex};
@@ -43,6 +53,8 @@ pub struct Stats {
     pub fallbacks: u64,
     pub late_replies: u64,
     pub bad_lines: u64,
+    /// Connections ended by the server: a line over the size limit, or past its deadline.
+    pub dropped: u64,
     pub log: Vec<String>,
 }
 
@@ -73,6 +85,18 @@ impl Server {
         margin_ms: u64,
         trace: Option<String>,
     ) -> Result<Server, String> {
+        Server::start_with(host, port, utt, margin_ms, trace, Limits::default())
+    }
+
+    /// [`Server::start`] with other line limits.
+    pub fn start_with(
+        host: &str,
+        port: u16,
+        utt: UnitTypeTable,
+        margin_ms: u64,
+        trace: Option<String>,
+        limits: Limits,
+    ) -> Result<Server, String> {
         let listener = TcpListener::bind((host, port))
             .map_err(|e| format!("serve: cannot listen on {host}:{port}: {e}"))?;
         let stats = Arc::new(Mutex::new(Stats::default()));
@@ -81,6 +105,8 @@ impl Server {
         let io = Io {
             utt,
             margin_ms,
+            limits,
+            line_bytes: Vec::new(),
             trace: trace.and_then(|t| match std::fs::File::create(&t) {
                 Ok(f) => Some(std::io::BufWriter::new(f)),
                 Err(e) => {
@@ -112,6 +138,9 @@ impl Server {
 struct Io {
     utt: UnitTypeTable,
     margin_ms: u64,
+    limits: Limits,
+    /// Reused by the line reader.
+    line_bytes: Vec<u8>,
     trace: Option<std::io::BufWriter<std::fs::File>>,
     stats: Arc<Mutex<Stats>>,
     to_bridge: Sender<FromEngine>,
@@ -154,6 +183,9 @@ impl Io {
             };
             self.count(|s| s.connections += 1);
             let _ = stream.set_nodelay(true);
+            // Reads wake up at least this often, so that a line's deadline is checked even
+            // when its bytes stop coming.
+            let _ = stream.set_read_timeout(Some(Duration::from_millis(200)));
             match self.connection(stream) {
                 Ok(()) => self.log("engine closed the connection".into()),
                 Err(e) => self.log(format!("connection ended: {e}")),
@@ -179,16 +211,15 @@ impl Io {
         let mut body = String::new();
         let mut gs = GameState::empty(1, 1, &self.utt);
         loop {
-            line.clear();
-            let n = input
-                .read_line(&mut line)
-                .map_err(|e| format!("read failed: {e}"))?;
-            if n == 0 {
-                return Ok(());
-            }
-            if !line.ends_with('\n') {
-                self.log(format!("truncated line at end of input: {:.80}", line));
-                return Ok(());
+            match self.read_line(&mut input, &mut line) {
+                Ok(()) => {}
+                Err(LineError::Closed { partial: 0 }) => return Ok(()),
+                Err(e @ LineError::NotText { .. }) => {
+                    self.count(|s| s.bad_lines += 1);
+                    self.log(format!("{e}; ignored"));
+                    continue;
+                }
+                Err(e) => return Err(e.to_string()),
             }
             let msg = line.trim();
             let mut words = msg.split_whitespace();
@@ -271,15 +302,41 @@ impl Io {
         self.language
     }
 
-    fn read_body(&self, input: &mut impl BufRead, body: &mut String) -> Result<(), String> {
-        body.clear();
-        let n = input
-            .read_line(body)
-            .map_err(|e| format!("read failed: {e}"))?;
-        if n == 0 || !body.ends_with('\n') {
-            return Err("connection closed in the middle of a message".into());
+    /// One line under the limits; a connection the limits end is counted as dropped.
+    fn read_line(
+        &mut self,
+        input: &mut BufReader<TcpStream>,
+        line: &mut String,
+    ) -> Result<(), LineError> {
+        let r = lines::read_line(input, line, &mut self.line_bytes, self.limits);
+        if matches!(
+            r,
+            Err(LineError::TooLong { .. } | LineError::TooSlow { .. })
+        ) {
+            self.count(|s| s.dropped += 1);
         }
-        Ok(())
+        r
+    }
+
+    /// The body line of a message. A body that is not text is logged and read as empty, so
+    /// the message's own handling answers it (and counts it) as a bad body.
+    fn read_body(
+        &mut self,
+        input: &mut BufReader<TcpStream>,
+        body: &mut String,
+    ) -> Result<(), String> {
+        match self.read_line(input, body) {
+            Ok(()) => Ok(()),
+            Err(LineError::Closed { .. }) => {
+                Err("connection closed in the middle of a message".into())
+            }
+            Err(e @ LineError::NotText { .. }) => {
+                self.log(format!("message body: {e}"));
+                body.clear();
+                Ok(())
+            }
+            Err(e) => Err(e.to_string()),
+        }
     }
 
     /// Parse, hand to the bridge, and wait for its reply until the deadline.
