@@ -294,6 +294,19 @@ pub fn train_with_expert(
     }
     overrides.extend(cfg.hyper.clone());
     let start_steps = resume.as_ref().map_or(0, |c| c.meta.env_steps);
+    if let Some(c) = &resume
+        && start_steps >= cfg.steps
+    {
+        // Nothing to train: say so, and leave metrics.csv and the checkpoints as they are.
+        return Err(LearnError::run(
+            &c.path,
+            format!(
+                "already trained for {start_steps} env steps, and --steps asks for {}: \
+                 nothing left to do (give a larger --steps to train on)",
+                cfg.steps
+            ),
+        ));
+    }
     let run_seed = if start_steps == 0 {
         cfg.seed
     } else {

@@ -133,7 +133,14 @@ fn resume_continues_from_the_newest_checkpoint() {
         resume: true,
         ..c
     };
-    let s = train(&DQN, corridors(1, 4, false), &more, &dir, &mut NoHooks).unwrap();
+    let s = train(
+        &DQN,
+        corridors(1, 4, false),
+        &more.clone(),
+        &dir,
+        &mut NoHooks,
+    )
+    .unwrap();
     assert_eq!(s.resumed_from, Some(256));
     assert_eq!(s.last.env_steps, 512);
     assert!(s.last.episodes > first.last.episodes && s.last.updates > first.last.updates);
@@ -145,6 +152,18 @@ fn resume_continues_from_the_newest_checkpoint() {
         .map(|l| l.split(',').next().unwrap().parse().unwrap())
         .collect();
     assert_eq!(steps, (1..=8).map(|k| k * 64).collect::<Vec<_>>());
+    // Resuming a run that is done says so, and adds nothing to metrics.csv.
+    let done = train(&DQN, corridors(1, 4, false), &more, &dir, &mut NoHooks).unwrap_err();
+    assert!(
+        done.to_string().contains(
+            "already trained for 512 env steps, and --steps asks for 512: nothing left to do"
+        ),
+        "{done}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("metrics.csv")).unwrap(),
+        csv
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
