@@ -116,8 +116,8 @@ impl GameMap {
                 .any(|&(id, q)| Some(id) != exclude && p.l2_sqr(q) < MIN_DIST_SQR);
         }
         let (bx, by) = self.bucket_of(p);
-        for x in (bx - 1).max(0)..=(bx + 1).min(self.nbx - 1) {
-            for y in (by - 1).max(0)..=(by + 1).min(self.nby - 1) {
+        for x in (bx - 1).max(0)..(bx + 2).min(self.nbx) {
+            for y in (by - 1).max(0)..(by + 2).min(self.nby) {
                 for &(id, q) in &self.buckets[(x * self.nby + y) as usize] {
                     if Some(id) != exclude && p.l2_sqr(q) < MIN_DIST_SQR {
                         return false;
@@ -167,15 +167,21 @@ impl GameMap {
     }
 
     /// Cells within L1 distance `range` of `c`, clipped to the map (`RTSMap::GetSight`).
+    ///
+    /// Column by column, each from its top cell down (half-open ranges and a running index:
+    /// this runs for every unit of every player on every tick, in the fog's update).
     pub fn for_each_in_sight(&self, c: Coord, range: i32, mut f: impl FnMut(usize)) {
         let xmin = (c.x - range).max(0);
         let xmax = (c.x + range).min(self.width - 1);
-        for x in xmin..=xmax {
+        let w = self.width as usize;
+        for x in xmin..xmax + 1 {
             let yr = range - (c.x - x).abs();
             let ymin = (c.y - yr).max(0);
             let ymax = (c.y + yr).min(self.height - 1);
-            for y in ymin..=ymax {
-                f((y * self.width + x) as usize);
+            let mut i = (ymin * self.width + x) as usize;
+            for _ in ymin..ymax + 1 {
+                f(i);
+                i += w;
             }
         }
     }
