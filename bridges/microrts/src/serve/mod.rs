@@ -9,8 +9,8 @@
 //!
 //! One engine is served at a time: a second engine that connects during a game waits in the
 //! listen queue (the kernel completes its TCP handshake; it gets `welcome` once the first
-//! connection closes). Every line is read under [`Limits`] ([`lines`]): an over-long line, or
-//! one that trickles in past its deadline, ends that connection (counted in
+//! connection closes). Every line is read under [`Limits`] (`serve/lines.rs`): an over-long
+//! line, or one that trickles in past its deadline, ends that connection (counted in
 //! `Stats::dropped`), and a line that is not text is counted and skipped.
 
 mod lines;
