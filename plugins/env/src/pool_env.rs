@@ -44,8 +44,6 @@ pub struct PoolEnv<P> {
     ret: Vec<f64>,
     cost: Vec<f64>,
     outcomes: Vec<RowOutcome>,
-    /// The last step's played actions of the envs reset within it (a reset clears them).
-    kept_taken: Vec<i32>,
     // The live envs and rows, ascending.
     ids: Vec<u32>,
     live_rows: Vec<usize>,
@@ -56,8 +54,7 @@ pub struct PoolEnv<P> {
     // Scratch of the hand-made reset.
     reset_ids: Vec<u32>,
     reset_seeds: Vec<u64>,
-    kept: Vec<(f32, f32)>,
-    kept_flags: Vec<(u8, u8)>,
+    kept: Kept,
 }
 
 impl<P: RawPool> PoolEnv<P> {
@@ -84,7 +81,6 @@ impl<P: RawPool> PoolEnv<P> {
             ret: vec![0.0; rows],
             cost: vec![0.0; rows],
             outcomes: vec![RowOutcome::Running; rows],
-            kept_taken: Vec::new(),
             ids: Vec::with_capacity(n),
             live_rows: Vec::with_capacity(rows),
             started: Vec::with_capacity(rows),
@@ -92,8 +88,7 @@ impl<P: RawPool> PoolEnv<P> {
             finals: FinalRows::default(),
             reset_ids: Vec::with_capacity(n),
             reset_seeds: Vec::with_capacity(n),
-            kept: Vec::with_capacity(rows),
-            kept_flags: Vec::with_capacity(n),
+            kept: Kept::default(),
             pool,
         }
     }
@@ -228,23 +223,64 @@ impl<P: RawPool> PoolEnv<P> {
     }
 }
 
-/// Keep what resetting `env` would overwrite: its rows' last rewards and costs, its flags and,
-/// when its episode was truncated, the observation it ended on.
-fn keep(
+/// What resetting an env inside a step would overwrite of that step's outputs, for the envs
+/// reset in it (in reset order): its rows' rewards and costs, its flags, and every player's
+/// played actions.
+#[derive(Debug, Default)]
+struct Kept {
+    rewards: Vec<(f32, f32)>,
+    flags: Vec<(u8, u8)>,
+    taken: Vec<i32>,
+    /// Values per env in `rewards` and `taken`.
+    slots: usize,
+    taken_len: usize,
+}
+
+impl Kept {
+    fn clear(&mut self) {
+        self.rewards.clear();
+        self.flags.clear();
+        self.taken.clear();
+    }
+
+    fn push(&mut self, b: &PoolBuffers, env: usize, slots: usize) {
+        self.flags.push((b.terminated[env], b.truncated[env]));
+        for r in env * slots..(env + 1) * slots {
+            self.rewards.push((b.reward[r], b.cost[r]));
+        }
+        let range = b.env_taken(env);
+        (self.slots, self.taken_len) = (slots, range.len());
+        self.taken.extend_from_slice(&b.taken[range]);
+    }
+
+    /// Forget the env pushed last (it is not reset after all).
+    fn pop(&mut self) {
+        self.flags.pop();
+        self.rewards.truncate(self.rewards.len() - self.slots);
+        self.taken.truncate(self.taken.len() - self.taken_len);
+    }
+
+    /// Write the `i`-th kept env's values back into `env`'s outputs, after its reset.
+    fn restore(&self, b: &mut PoolBuffers, i: usize, env: usize, slots: usize) {
+        (b.terminated[env], b.truncated[env]) = self.flags[i];
+        for (k, r) in (env * slots..(env + 1) * slots).enumerate() {
+            (b.reward[r], b.cost[r]) = self.rewards[i * slots + k];
+        }
+        let range = b.env_taken(env);
+        let n = range.len();
+        b.taken[range].copy_from_slice(&self.taken[i * n..(i + 1) * n]);
+    }
+}
+
+/// A truncated episode's final observation, which the reset would overwrite.
+fn keep_final(
     b: &PoolBuffers,
     batch: &Batch<'_>,
     env: usize,
     slots: usize,
-    kept: &mut Vec<(f32, f32)>,
-    kept_flags: &mut Vec<(u8, u8)>,
     finals: &mut FinalRows,
 ) {
-    let (term, trunc) = (b.terminated[env], b.truncated[env]);
-    kept_flags.push((term, trunc));
-    for r in env * slots..(env + 1) * slots {
-        kept.push((b.reward[r], b.cost[r]));
-    }
-    if term == 0 && trunc != 0 {
+    if b.terminated[env] == 0 && b.truncated[env] != 0 {
         for r in env * slots..(env + 1) * slots {
             finals.push_row(batch, r, r);
         }
@@ -296,8 +332,6 @@ impl<P: RawPool> VecEnv for PoolEnv<P> {
         self.reset_ids.clear();
         self.reset_seeds.clear();
         self.kept.clear();
-        self.kept_flags.clear();
-        self.kept_taken.clear();
         let mut went_idle = false;
         for k in 0..self.ids.len() {
             let env = self.ids[k] as usize;
@@ -307,38 +341,20 @@ impl<P: RawPool> VecEnv for PoolEnv<P> {
             let b = self.pool.buffers();
             let batch = b.batch(self.pool.spec());
             let before = self.reset_ids.len();
-            let (slots, kept, kept_flags, finals) = (
-                self.slots,
-                &mut self.kept,
-                &mut self.kept_flags,
-                &mut self.finals,
-            );
-            keep(b, &batch, env, slots, kept, kept_flags, finals);
-            let range = b.env_taken(env);
-            let taken_len = range.len();
-            self.kept_taken.extend_from_slice(&b.taken[range]);
+            self.kept.push(b, env, self.slots);
+            keep_final(b, &batch, env, self.slots, &mut self.finals);
             self.turn_over(env);
             if self.reset_ids.len() == before {
                 // Idle from now on: nothing overwrites its outputs.
-                self.kept.truncate(self.kept.len() - slots);
-                self.kept_flags.pop();
-                self.kept_taken.truncate(self.kept_taken.len() - taken_len);
+                self.kept.pop();
                 went_idle = true;
             }
         }
         if !self.reset_ids.is_empty() {
             self.reset_queued()?;
-            let s = self.slots;
             let b = self.pool.buffers_mut();
             for (i, &e) in self.reset_ids.iter().enumerate() {
-                let env = e as usize;
-                (b.terminated[env], b.truncated[env]) = self.kept_flags[i];
-                for (k, r) in (env * s..(env + 1) * s).enumerate() {
-                    (b.reward[r], b.cost[r]) = self.kept[i * s + k];
-                }
-                let range = b.env_taken(env);
-                let n = range.len();
-                b.taken[range].copy_from_slice(&self.kept_taken[i * n..(i + 1) * n]);
+                self.kept.restore(b, i, e as usize, self.slots);
             }
         }
         if went_idle {

@@ -1,9 +1,7 @@
 //! `AI_HIT_AND_RUN` (docs/games.md §3.5; `mc_rule_actor.cc:GetActHitAndRunState`).
 
-use crate::actions::{
-    ATTACK, ActionSet, BUILD_BARRACKS, BUILD_RANGE, BUILD_WORKER, DEFEND, HIT_AND_RUN, NUM_ACTIONS,
-    Preload,
-};
+use super::economy;
+use crate::actions::{ATTACK, ActionSet, BUILD_RANGE, DEFEND, HIT_AND_RUN, NUM_ACTIONS, Preload};
 use crate::units::UnitType;
 
 /// The simple economy building range units; with at least 2 of them: attack the base when
@@ -11,17 +9,8 @@ use crate::units::UnitType;
 /// as `AI_SIMPLE`.
 pub fn hit_and_run_state(p: &Preload) -> ActionSet {
     let mut s = [false; NUM_ACTIONS];
-    let workers = p.count(UnitType::Worker);
+    economy(p, &mut s, 3, 3);
     let barracks = p.count(UnitType::Barracks);
-    if workers < 3 && p.affordable(UnitType::Worker) {
-        s[BUILD_WORKER] = true;
-    }
-    if workers >= 3
-        && barracks as i32 + p.under_construction[UnitType::Barracks.index()] < 1
-        && p.affordable(UnitType::Barracks)
-    {
-        s[BUILD_BARRACKS] = true;
-    }
     if barracks >= 1 && p.affordable(UnitType::Range) {
         s[BUILD_RANGE] = true;
     }

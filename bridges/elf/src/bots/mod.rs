@@ -11,9 +11,10 @@ use bot_host_sdk::Rng;
 
 use crate::actions::{
     ATTACK, ATTACK_IN_RANGE, ActionSet, BUILD_BARRACKS, BUILD_MELEE, BUILD_RANGE, BUILD_WORKER,
-    DEFEND, HIT_AND_RUN, IDLE, NUM_ACTIONS, RuleActor, single,
+    DEFEND, HIT_AND_RUN, IDLE, NUM_ACTIONS, Preload, RuleActor, single,
 };
 use crate::game::Game;
+use crate::units::UnitType;
 
 pub use hitandrun::hit_and_run_state;
 pub use random::pick_uniform;
@@ -54,6 +55,22 @@ impl BotKind {
             BotKind::Random => "random",
             BotKind::RangeRush => "rangerush",
         }
+    }
+}
+
+/// The rule bots' economy (ELF's, with its 3 and 3): BUILD_WORKER while fewer than `workers`
+/// workers and one is affordable; BUILD_BARRACK once there are `barracks_after` workers and no
+/// barracks, built or being built, and one is affordable.
+fn economy(p: &Preload, s: &mut ActionSet, workers: usize, barracks_after: usize) {
+    let have = p.count(UnitType::Worker);
+    if have < workers && p.affordable(UnitType::Worker) {
+        s[BUILD_WORKER] = true;
+    }
+    if have >= barracks_after
+        && p.count(UnitType::Barracks) as i32 + p.under_construction[UnitType::Barracks.index()] < 1
+        && p.affordable(UnitType::Barracks)
+    {
+        s[BUILD_BARRACKS] = true;
     }
 }
 

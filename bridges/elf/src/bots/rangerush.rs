@@ -1,9 +1,9 @@
 //! `rangerush`: a bot-host addition, stronger than ELF's two rule bots (bridges/elf/README.md,
 //! "Players"). It plays through the same rule actor and the same nine actions.
 
+use super::economy;
 use crate::actions::{
-    ATTACK, ATTACK_IN_RANGE, ActionSet, BUILD_BARRACKS, BUILD_RANGE, BUILD_WORKER, DEFEND,
-    HIT_AND_RUN, NUM_ACTIONS, Preload,
+    ATTACK, ATTACK_IN_RANGE, ActionSet, BUILD_RANGE, DEFEND, HIT_AND_RUN, NUM_ACTIONS, Preload,
 };
 use crate::units::UnitType;
 
@@ -22,17 +22,8 @@ const WORKERS_BEFORE_BARRACKS: usize = 3;
 /// 81.2%), 59.7% against `hitandrun`, 87.1% against `simple`.
 pub fn range_rush_state(p: &Preload) -> ActionSet {
     let mut s = [false; NUM_ACTIONS];
-    let workers = p.count(UnitType::Worker);
+    economy(p, &mut s, WORKERS, WORKERS_BEFORE_BARRACKS);
     let barracks = p.count(UnitType::Barracks);
-    if workers < WORKERS && p.affordable(UnitType::Worker) {
-        s[BUILD_WORKER] = true;
-    }
-    if workers >= WORKERS_BEFORE_BARRACKS
-        && barracks as i32 + p.under_construction[UnitType::Barracks.index()] < 1
-        && p.affordable(UnitType::Barracks)
-    {
-        s[BUILD_BARRACKS] = true;
-    }
     if barracks >= 1 {
         s[BUILD_RANGE] = true;
     }

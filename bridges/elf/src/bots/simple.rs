@@ -1,8 +1,8 @@
 //! `AI_SIMPLE` (docs/games.md §3.5; `mc_rule_actor.cc:GetActSimpleState`).
 
+use super::economy;
 use crate::actions::{
-    ATTACK, ATTACK_IN_RANGE, ActionSet, BUILD_BARRACKS, BUILD_MELEE, BUILD_WORKER, DEFEND,
-    NUM_ACTIONS, Preload,
+    ATTACK, ATTACK_IN_RANGE, ActionSet, BUILD_MELEE, DEFEND, NUM_ACTIONS, Preload,
 };
 use crate::units::UnitType;
 
@@ -11,17 +11,8 @@ use crate::units::UnitType;
 /// an enemy in sight or the economy under attack: attack in range and defend.
 pub fn simple_state(p: &Preload) -> ActionSet {
     let mut s = [false; NUM_ACTIONS];
-    let workers = p.count(UnitType::Worker);
+    economy(p, &mut s, 3, 3);
     let barracks = p.count(UnitType::Barracks);
-    if workers < 3 && p.affordable(UnitType::Worker) {
-        s[BUILD_WORKER] = true;
-    }
-    if workers >= 3
-        && barracks as i32 + p.under_construction[UnitType::Barracks.index()] < 1
-        && p.affordable(UnitType::Barracks)
-    {
-        s[BUILD_BARRACKS] = true;
-    }
     if barracks >= 1 && p.affordable(UnitType::Melee) {
         s[BUILD_MELEE] = true;
     }
