@@ -1,10 +1,15 @@
 //! Bad plugin files give a clear error that names the file and the cause, and the host
 //! survives: not a library, no entry symbol, wrong magic, wrong ABI version, a bridge that
-//! returns an error, a bridge that panics inside `step`, an unknown plugin name.
+//! returns an error, a bridge that panics inside `step`, an unknown plugin name. A bridge
+//! that kills the process (SIGSEGV, abort) cannot be survived in process: `play` and `train`
+//! then die of that signal at once, never hang, after one stderr line naming the plugin.
+
+use std::os::unix::process::ExitStatusExt;
+use std::time::Duration;
 
 use bot_host::plugin::{LoadError, Plugin, Pool};
 use bot_host_sdk::RawPool;
-use bot_host_tests::{plugin, run, scratch, stderr};
+use bot_host_tests::{plugin, run, run_within, scratch, stderr};
 
 fn assert_clean_failure(o: &std::process::Output, needles: &[&str]) {
     let err = stderr(o);
@@ -129,6 +134,91 @@ fn a_bridge_that_panics_inside_step() {
             "step panicked on purpose",
         ],
     );
+}
+
+/// `bot-host args` against a faulty plugin that dies of `signal`: it ends within a minute,
+/// of that signal, and its last stderr line names the plugin, its file and the call.
+fn assert_crash_reported(args: &[&str], signal: i32, name: &str) {
+    let lib = plugin("testkit-faulty");
+    let lib_s = lib.to_str().unwrap();
+    let mut all = args.to_vec();
+    all.extend(["--plugin", lib_s]);
+    let o = run_within(&all, Duration::from_secs(60));
+    let err = stderr(&o);
+    assert_eq!(o.status.signal(), Some(signal), "{:?}: {err}", o.status);
+    let want = format!(
+        "bot-host: fatal signal {name} inside plugin `faulty` ({lib_s}), during `step`: \
+         the bridge crashed the process"
+    );
+    assert!(err.contains(&want), "stderr should say {want:?}: {err}");
+}
+
+#[test]
+fn a_bridge_that_segfaults_is_named_by_play_and_train() {
+    for threads in ["1", "2"] {
+        assert_crash_reported(
+            &[
+                "play",
+                "--agent",
+                "random",
+                "--episodes",
+                "5",
+                "--envs",
+                "4",
+                "--threads",
+                threads,
+                "--option",
+                "fail=step-segfault",
+                "--option",
+                "after=7",
+            ],
+            libc_signal::SEGV,
+            "SIGSEGV (invalid memory access)",
+        );
+    }
+    let out = scratch("segfault-train");
+    assert_crash_reported(
+        &[
+            "train",
+            "--agent",
+            "ppo",
+            "--steps",
+            "2000",
+            "--option",
+            "fail=step-segfault",
+            "--option",
+            "after=100",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        libc_signal::SEGV,
+        "SIGSEGV (invalid memory access)",
+    );
+}
+
+#[test]
+fn a_bridge_that_aborts_is_named_by_play() {
+    assert_crash_reported(
+        &[
+            "play",
+            "--agent",
+            "random",
+            "--episodes",
+            "5",
+            "--envs",
+            "8",
+            "--option",
+            "fail=step-abort",
+        ],
+        libc_signal::ABRT,
+        "SIGABRT (abort)",
+    );
+}
+
+/// Linux's signal numbers (the tests need no libc for two constants).
+mod libc_signal {
+    pub const ABRT: i32 = 6;
+    pub const SEGV: i32 = 11;
 }
 
 #[test]

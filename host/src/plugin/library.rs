@@ -6,6 +6,8 @@ use std::sync::Arc;
 use bot_host_abi::{ABI_VERSION, BRIDGE_MAGIC, BridgeVTable, ENTRY_SYMBOL, EntryFn};
 use bot_host_sdk::Describe;
 
+use super::crash::{self, Call, CallGuard, Slot};
+
 /// Why a file could not be used as a plugin. Every variant names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
@@ -89,6 +91,8 @@ pub struct Plugin {
     _library: libloading::Library,
     vtable: *const BridgeVTable,
     describe: Describe,
+    /// Where a crash report finds this plugin's name.
+    slot: Slot,
 }
 
 // SAFETY: the vtable is immutable static data in a library that stays loaded as long as this
@@ -104,6 +108,8 @@ impl Plugin {
         if !path.exists() {
             return Err(LoadError::Missing { path });
         }
+        let slot = crash::register(&path);
+        let _in_load = CallGuard::enter(slot, Call::Load);
         // SAFETY: loading a library runs its initialisers; a bot-host bridge has none beyond
         // Rust's own. This is the documented trust boundary: the user chose this file.
         let library = unsafe { libloading::Library::new(&path) }.map_err(|source| {
@@ -162,11 +168,13 @@ impl Plugin {
                 });
             }
         };
+        slot.named(&describe.name);
         Ok(Arc::new(Plugin {
             path,
             _library: library,
             vtable,
             describe,
+            slot,
         }))
     }
 
@@ -180,6 +188,12 @@ impl Plugin {
 
     pub fn name(&self) -> &str {
         &self.describe.name
+    }
+
+    /// Marks the calling thread as inside `call` of this plugin, for a crash report.
+    #[inline]
+    pub(crate) fn enter(&self, call: Call) -> CallGuard {
+        CallGuard::enter(self.slot, call)
     }
 
     pub(crate) fn vtable(&self) -> &BridgeVTable {

@@ -3,6 +3,7 @@
 //! `unsafe` in the host lives here and only here: every call into a bridge goes through
 //! [`Plugin`] (library + checked vtable) or [`Pool`] (a live pool handle + host-owned buffers).
 
+mod crash;
 mod discovery;
 mod library;
 mod pool;

@@ -7,6 +7,7 @@ use bot_host_abi::{ErrorBuf, PoolPtr, Status};
 use bot_host_sdk::{EnvSpec, Frame, PoolBuffers, PoolError, PoolFactory, RawPool};
 
 use super::Plugin;
+use super::crash::Call;
 use super::library::view_to_string;
 
 /// One pool of environments inside a plugin. Dropping it destroys the pool.
@@ -51,6 +52,7 @@ impl Pool {
         };
         let mut ptr: PoolPtr = std::ptr::null_mut();
         let vt = plugin.vtable();
+        let _in_call = plugin.enter(Call::Create);
         // SAFETY: config, out and err are valid for the call; the vtable is checked.
         let status = unsafe {
             (vt.create)(
@@ -105,6 +107,7 @@ impl Pool {
             return Ok(());
         }
         let mut buf = vec![0u8; 4096];
+        let _in_call = self.plugin.enter(Call::LastError);
         // SAFETY: `buf` is valid for its length; the pool is live.
         let n = unsafe { (self.plugin.vtable().last_error)(self.ptr, buf.as_mut_ptr(), buf.len()) };
         Err(PoolError {
@@ -131,6 +134,7 @@ impl RawPool for Pool {
             return Err(PoolError::new(self.origin(), "reset", message));
         }
         let out = self.buffers.abi();
+        let _in_call = self.plugin.enter(Call::Reset);
         // SAFETY: ids/seeds are valid for `ids.len()` elements (checked above); `out`
         // points into our buffers, which are not touched until the call returns.
         let status = unsafe {
@@ -141,6 +145,7 @@ impl RawPool for Pool {
 
     fn step(&mut self, ids: &[u32], actions: &[i32]) -> Result<(), PoolError> {
         let out = self.buffers.abi();
+        let _in_call = self.plugin.enter(Call::Step);
         // SAFETY: as in `reset`; `actions` is valid for its length.
         let status = unsafe {
             (self.plugin.vtable().step)(
@@ -164,6 +169,7 @@ impl RawPool for Pool {
     }
 
     fn info(&mut self) -> Result<serde_json::Value, PoolError> {
+        let _in_call = self.plugin.enter(Call::Info);
         // SAFETY: the pool is live; the view is copied before the next call.
         let text = unsafe { view_to_string((self.plugin.vtable().info_json)(self.ptr)) };
         serde_json::from_str(&text)
@@ -175,6 +181,7 @@ impl RawPool for Pool {
             return Ok(None);
         };
         let mut rgb = vec![0u8; r.width * r.height * 3];
+        let _in_call = self.plugin.enter(Call::Render);
         // SAFETY: `rgb` is valid for its length; the pool is live.
         let status = unsafe {
             (self.plugin.vtable().render)(self.ptr, env as u32, rgb.as_mut_ptr(), rgb.len())
@@ -190,6 +197,7 @@ impl RawPool for Pool {
 
 impl Drop for Pool {
     fn drop(&mut self) {
+        let _in_call = self.plugin.enter(Call::Destroy);
         // SAFETY: the pool is live and destroyed exactly once, here.
         unsafe { (self.plugin.vtable().destroy)(self.ptr) };
     }

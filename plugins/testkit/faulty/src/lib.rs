@@ -2,7 +2,8 @@
 //! every way except where its `fail` option tells it to misbehave.
 //!
 //! `{"options": {"fail": "create-error" | "create-panic" | "step-error" | "step-panic" |
-//! "reset-panic", "after": N}}`: the named call errors or panics on its `N`th use (default 0).
+//! "reset-panic" | "step-segfault" | "step-abort", "after": N}}`: the named call errors,
+//! panics, dies of SIGSEGV or aborts the process on its `N`th use (default 0).
 //! It must never be shipped as a real bridge.
 
 use bot_host_sdk::{
@@ -26,6 +27,14 @@ impl Faulty {
         }
         if self.fail == format!("{what}-panic") && self.steps >= self.after {
             panic!("{what} panicked on purpose (testkit)");
+        }
+        if self.fail == format!("{what}-abort") && self.steps >= self.after {
+            std::process::abort();
+        }
+        if self.fail == format!("{what}-segfault") && self.steps >= self.after {
+            // SAFETY: raise(3) has no memory-safety preconditions; delivering SIGSEGV to this
+            // thread, as a wild pointer in a broken bridge would, is this mode's purpose.
+            unsafe { libc::raise(libc::SIGSEGV) };
         }
         Ok(())
     }
