@@ -77,8 +77,8 @@ pub use algorithm::{ALGORITHMS, Algorithm, Setup, find, load_agent_from, names};
 pub use bot_host_policy::VecEnv;
 pub use eval::{Evaluation, evaluate};
 pub use run::{
-    Ctx, Learner, NoHooks, Progress, TrainConfig, TrainHooks, TrainSummary, train,
-    train_with_expert,
+    Ctx, Learner, NoHooks, Progress, TrainConfig, TrainHooks, TrainSummary, checkpoints,
+    resume_point, train, train_with_expert,
 };
 pub use versus::Versus;
 

@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use bot_host_nn::NnError;
 use bot_host_nn::checkpoint::{Checkpoint, CheckpointMeta, SpecFingerprint, write_atomic};
 use bot_host_policy::{Agent, EpisodeRow, VecEnv};
 use bot_host_sdk::{Rng, rng::mix_seed};
@@ -221,6 +222,31 @@ pub fn checkpoints(dir: &Path) -> Vec<(u64, PathBuf)> {
     v
 }
 
+/// Remove what a killed run leaves behind: `.<file>.tmp-<pid>` files of [`write_atomic`]
+/// that were never renamed into place. Only this run writes into its folder.
+fn remove_stale_temporaries(dir: &Path) {
+    for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name.starts_with('.') && name.contains(".tmp-") {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
+
+/// The checkpoint a `--resume` of `dir` starts from: the newest `checkpoint-<n>` that loads
+/// and validates. Newer ones that do not (damaged by something else: every write here is
+/// atomic) come back with their errors, for the caller to report; they are left in place.
+pub fn resume_point(dir: &Path) -> (Option<Checkpoint>, Vec<NnError>) {
+    let mut damaged = Vec::new();
+    for (_, path) in checkpoints(dir).into_iter().rev() {
+        match Checkpoint::load(&path) {
+            Ok(c) => return (Some(c), damaged),
+            Err(e) => damaged.push(e),
+        }
+    }
+    (None, damaged)
+}
+
 /// Train `algo` on `envs` (one VecEnv per worker thread, all with the same spec) into
 /// `out_dir`. See the crate docs for the folder's contents.
 ///
@@ -261,6 +287,7 @@ pub fn train_with_expert(
     let fp = SpecFingerprint::of(&spec);
     std::fs::create_dir_all(out_dir)
         .map_err(|e| LearnError::run(out_dir, format!("cannot create: {e}")))?;
+    remove_stale_temporaries(out_dir);
     let existing = checkpoints(out_dir);
     let final_path = out_dir.join("final.safetensors");
     if !cfg.resume && (!existing.is_empty() || final_path.exists()) {
@@ -269,9 +296,10 @@ pub fn train_with_expert(
             "already holds a training run (checkpoints or final.safetensors); resume it, or train into another folder",
         ));
     }
-    let resume = match existing.last().filter(|_| cfg.resume) {
-        Some((_, p)) => Some(Checkpoint::load(p)?),
-        None => None,
+    let resume = if cfg.resume {
+        resume_point(out_dir).0
+    } else {
+        None
     };
     let mut overrides = Map::new();
     if let Some(c) = &resume {

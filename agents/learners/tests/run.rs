@@ -107,6 +107,46 @@ fn a_run_writes_checkpoints_metrics_and_summary() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Protects "resume starts from the last good checkpoint": a damaged newest checkpoint (a
+/// flipped byte, a truncation) is skipped with its error, the one before it is resumed, and
+/// what a killed write left behind (a temporary file) is cleared at the next start.
+#[test]
+fn resume_skips_a_damaged_newest_checkpoint() {
+    let _serial = serial();
+    let dir = tmp("resume-damaged");
+    let mut c = cfg_for(&DQN, 384);
+    c.checkpoint_every = 128;
+    train(&DQN, corridors(1, 4, false), &c, &dir, &mut NoHooks).unwrap();
+    let ckpts = bot_host_learners::checkpoints(&dir);
+    let steps: Vec<u64> = ckpts.iter().map(|(n, _)| *n).collect();
+    assert_eq!(steps, vec![128, 256, 384]);
+    let newest = &ckpts[2].1;
+    let mut bytes = std::fs::read(newest).unwrap();
+    let last = bytes.len() - 1;
+    bytes[last] ^= 0x40;
+    std::fs::write(newest, &bytes).unwrap();
+    std::fs::write(dir.join(".metrics.csv.tmp-99999"), "half a row").unwrap();
+    let (from, damaged) = bot_host_learners::resume_point(&dir);
+    assert_eq!(from.map(|c| c.meta.env_steps), Some(256));
+    assert_eq!(damaged.len(), 1);
+    let e = damaged[0].to_string();
+    assert!(
+        e.contains("checkpoint-384") && e.contains("checksum"),
+        "{e}"
+    );
+    let more = TrainConfig {
+        steps: 512,
+        resume: true,
+        ..c
+    };
+    let s = train(&DQN, corridors(1, 4, false), &more, &dir, &mut NoHooks).unwrap();
+    assert_eq!(s.resumed_from, Some(256));
+    assert_eq!(s.last.env_steps, 512);
+    assert!(!dir.join(".metrics.csv.tmp-99999").exists());
+    Checkpoint::load(&dir.join("checkpoint-384.safetensors"))
+        .expect("the redone part rewrote the damaged checkpoint");
+}
+
 /// Protects resume: a second run into the same folder is refused unless resuming; resuming
 /// continues from the newest checkpoint's step and counters, and keeps metrics.csv in order.
 #[test]

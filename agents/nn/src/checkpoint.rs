@@ -107,7 +107,12 @@ impl Checkpoint {
             path: path.display().to_string(),
             source,
         })?;
-        let (md, entries, data) = decode(path, &bytes, FORMAT)?;
+        Checkpoint::from_bytes(path, &bytes)
+    }
+
+    /// Validate the contents of a checkpoint file read from `path` (named in errors).
+    pub fn from_bytes(path: &Path, bytes: &[u8]) -> Result<Checkpoint, NnError> {
+        let (md, entries, data) = decode(path, bytes, FORMAT)?;
         let meta: CheckpointMeta =
             serde_json::from_str(md.get("meta").and_then(Value::as_str).unwrap_or(""))
                 .map_err(|e| bad(path, format!("corrupt metadata: {e}")))?;

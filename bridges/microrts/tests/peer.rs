@@ -742,3 +742,104 @@ fn trained_ppo_beats_random_biased() {
         "{wins}/{n} wins: {results:?}"
     );
 }
+
+/// The soak: `MICRORTS_SOAK_GAMES` (default 1000) real-engine games through one `bot-host
+/// serve`, rotating over maps and the engine's bots in runs of 10 games, with the timeout
+/// check on. Every game must end without a crash, a timeout or an illegal order, and serve's
+/// resident memory after the last game must stay within 16 MiB of what it was after the first.
+/// `MICRORTS_SOAK_LOAD=N` keeps N busy-loop processes running beside it (the loaded soak).
+/// Prints one `SOAK` line with the counts and the RSS figures (slow: run with `--ignored`).
+#[test]
+#[ignore = "slow (about half an hour for 1000 games); run with --ignored"]
+fn soak() {
+    let _serial = start();
+    let env = |k: &str, d: usize| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(d)
+    };
+    let games = env("MICRORTS_SOAK_GAMES", 1000);
+    let load = env("MICRORTS_SOAK_LOAD", 0);
+    let rotation: [(&str, &str); 8] = [
+        ("8x8/basesWorkers8x8A.xml", "ai.RandomBiasedAI"),
+        ("16x16/basesWorkers16x16A.xml", "ai.abstraction.WorkerRush"),
+        ("NoWhereToRun9x8.xml", "ai.abstraction.LightRush"),
+        ("8x8/basesWorkers8x8A.xml", "ai.abstraction.HeavyRush"),
+        ("10x10/basesWorkers10x10.xml", "ai.abstraction.RangedRush"),
+        ("8x8/basesWorkers8x8A.xml", "ai.coac.CoacAI"),
+        ("16x16/basesWorkers16x16A.xml", "ai.RandomBiasedAI"),
+        ("12x12/basesWorkers12x12.xml", "ai.abstraction.WorkerRush"),
+    ];
+    let busy: Vec<Child> = (0..load)
+        .map(|_| {
+            Command::new("sh")
+                .args(["-c", "while :; do :; done"])
+                .spawn()
+                .expect("start a busy loop")
+        })
+        .collect();
+    // One game more than is played, so serve is still alive for the last RSS reading.
+    let (mut child, port) = serve("best", games + 1, &[]);
+    let rss_kb = |pid: u32| -> u64 {
+        std::fs::read_to_string(format!("/proc/{pid}/status"))
+            .ok()
+            .and_then(|s| {
+                s.lines()
+                    .find_map(|l| l.strip_prefix("VmRSS:"))
+                    .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
+            })
+            .unwrap_or(0)
+    };
+    let started = Instant::now();
+    let (mut played, mut wins, mut bad, mut batch) = (0, 0, Vec::new(), 0);
+    let (mut rss_first, mut rss_last, mut rss_max) = (0, 0, 0);
+    while played < games {
+        // The first run is one game, so that the first RSS reading follows game 1.
+        let n = if played == 0 {
+            1
+        } else {
+            10.min(games - played)
+        };
+        let (map, opp) = rotation[batch % rotation.len()];
+        batch += 1;
+        let results = java_games(map, "socket", opp, n, port, true, JSON);
+        played += n;
+        wins += results.iter().filter(|r| r.winner == 0).count();
+        bad.extend(
+            results
+                .into_iter()
+                .filter(|r| r.crashed >= 0 || r.timedout >= 0 || r.illegal > 0)
+                .map(|r| (map, opp, r)),
+        );
+        let rss = rss_kb(child.id());
+        if rss > 0 {
+            rss_last = rss;
+            rss_max = rss_max.max(rss);
+            if rss_first == 0 {
+                rss_first = rss;
+            }
+        }
+    }
+    let _ = child.kill();
+    let (_, stderr) = finish(child);
+    for mut b in busy {
+        let _ = b.kill();
+        let _ = b.wait();
+    }
+    let count = |f: fn(&GameResult) -> bool| bad.iter().filter(|(_, _, r)| f(r)).count();
+    eprintln!(
+        "SOAK games={games} load={load} wins={wins} crashes={} timeouts={} illegal_games={} \
+         rss_after_game_1_kb={rss_first} rss_after_last_read_kb={rss_last} rss_max_kb={rss_max} \
+         wall_s={:.0}",
+        count(|r| r.crashed >= 0),
+        count(|r| r.timedout >= 0),
+        count(|r| r.illegal > 0),
+        started.elapsed().as_secs_f64()
+    );
+    assert!(bad.is_empty(), "{bad:?}\n{stderr}");
+    assert!(
+        rss_first > 0 && rss_last <= rss_first + 16 * 1024,
+        "serve's RSS grew from {rss_first} kB after game 1 to {rss_last} kB"
+    );
+}

@@ -252,22 +252,7 @@ impl Session {
             .request(request::Request::GameInfo(RequestGameInfo {}))
             .await?
         {
-            response::Response::GameInfo(g) => {
-                let sr = g.start_raw.unwrap_or_default();
-                let size = sr.map_size.unwrap_or_default();
-                let pa = sr.playable_area.unwrap_or_default();
-                let (p0, p1) = (pa.p0.unwrap_or_default(), pa.p1.unwrap_or_default());
-                let (x1, y1) = (
-                    p1.x.unwrap_or(size.x.unwrap_or(64)),
-                    p1.y.unwrap_or(size.y.unwrap_or(64)),
-                );
-                self.area = Area {
-                    x0: p0.x.unwrap_or(0) as f32,
-                    y0: p0.y.unwrap_or(0) as f32,
-                    x1: (x1 as f32).max(p0.x.unwrap_or(0) as f32 + 1.0),
-                    y1: (y1 as f32).max(p0.y.unwrap_or(0) as f32 + 1.0),
-                };
-            }
+            response::Response::GameInfo(g) => self.area = Area::of_game(&g),
             _ => return Err(unexpected(&self.client, "game_info")),
         }
         let data = RequestData {

@@ -141,6 +141,25 @@ pub struct Area {
 }
 
 impl Area {
+    /// The playable area a game's `ResponseGameInfo` gives (the whole 64x64 default where it
+    /// says nothing), at least one unit wide and high.
+    pub fn of_game(g: &crate::proto::ResponseGameInfo) -> Area {
+        let sr = g.start_raw.as_ref();
+        let size = sr.and_then(|s| s.map_size).unwrap_or_default();
+        let pa = sr.and_then(|s| s.playable_area).unwrap_or_default();
+        let (p0, p1) = (pa.p0.unwrap_or_default(), pa.p1.unwrap_or_default());
+        let (x1, y1) = (
+            p1.x.unwrap_or(size.x.unwrap_or(64)),
+            p1.y.unwrap_or(size.y.unwrap_or(64)),
+        );
+        Area {
+            x0: p0.x.unwrap_or(0) as f32,
+            y0: p0.y.unwrap_or(0) as f32,
+            x1: (x1 as f32).max(p0.x.unwrap_or(0) as f32 + 1.0),
+            y1: (y1 as f32).max(p0.y.unwrap_or(0) as f32 + 1.0),
+        }
+    }
+
     /// The grid cell of a world position, clamped into the grid.
     pub fn cell(&self, r: usize, x: f32, y: f32) -> (usize, usize) {
         let fx = (x - self.x0) / (self.x1 - self.x0).max(1.0);

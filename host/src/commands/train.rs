@@ -177,6 +177,23 @@ pub fn run(search: &SearchPath, args: &TrainArgs) -> anyhow::Result<ExitCode> {
             _ => Box::new(env),
         });
     }
+    if args.resume {
+        let (from, damaged) = bot_host_learners::resume_point(&args.out);
+        for e in &damaged {
+            eprintln!("skipping a damaged checkpoint: {e}");
+        }
+        match from {
+            Some(c) => eprintln!(
+                "resuming from {} ({} env steps)",
+                c.path.display(),
+                c.meta.env_steps
+            ),
+            None => eprintln!(
+                "nothing to resume in {}: training from the start",
+                args.out.display()
+            ),
+        }
+    }
     let cfg = TrainConfig {
         steps: args.steps,
         seed: args.seed,
