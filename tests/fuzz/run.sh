@@ -33,6 +33,8 @@ trap 'rm -rf "$work"' EXIT
 # millions of inputs); the long runs build optimised.
 profile=()
 [ "$mode" = smoke ] && profile=(--dev)
+# FUZZ_TARGET_DIR: build somewhere else (e.g. an ASan build beside a running plain one).
+[ -n "${FUZZ_TARGET_DIR:-}" ] && profile+=(--target-dir "$FUZZ_TARGET_DIR")
 
 build() {
     cargo "$toolchain" fuzz build --fuzz-dir "$fuzz_dir" -s "$sanitizer" "${profile[@]}" "$@"
