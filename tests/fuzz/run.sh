@@ -6,9 +6,10 @@
 #   tests/fuzz/run.sh one TARGET [libFuzzer flags...]
 #
 # Stable Rust builds the targets without a sanitizer (`-s none`: coverage-guided, with Rust's
-# own overflow and bounds checks); where a nightly toolchain is installed, `long` uses it with
-# AddressSanitizer, which also watches the C inside (Lua, libtorch's wrapper), unless
-# FUZZ_SANITIZER=none. New inputs the
+# own overflow and bounds checks). Where a nightly toolchain is installed, `long` and `one`
+# use it with AddressSanitizer (unless FUZZ_SANITIZER=none): it instruments the Rust code,
+# our `unsafe` included; the C inside (Lua, libtorch) is not instrumented, but its mallocs
+# and frees go through ASan's allocator. New inputs the
 # fuzzer keeps go to a scratch folder, never into the committed corpus; a crashing input is
 # written to tests/fuzz/libfuzzer/artifacts/TARGET/ (copy it to tests/fuzz/regressions/TARGET/
 # with the fix). Needs cargo-fuzz (`cargo install cargo-fuzz --locked`) and LIBTORCH set as
@@ -19,11 +20,12 @@ fuzz_dir=tests/fuzz/libfuzzer
 mode=${1:-smoke}
 targets=(microrts_map microrts_protocol deeprts_map elf_map sc2_response checkpoint lua_scenario)
 
-toolchain=+stable
+# No toolchain named for the plain build: the one rust-toolchain.toml gives the main build.
+toolchain=()
 sanitizer=none
-if [ "$mode" = long ] && [ "${FUZZ_SANITIZER:-address}" = address ] &&
+if [ "$mode" != smoke ] && [ "${FUZZ_SANITIZER:-address}" = address ] &&
     cargo +nightly --version >/dev/null 2>&1; then
-    toolchain=+nightly
+    toolchain=(+nightly)
     sanitizer=address
 fi
 work=$(mktemp -d "${TMPDIR:-/tmp}/bot-host-fuzz.XXXXXX")
@@ -37,7 +39,7 @@ profile=()
 [ -n "${FUZZ_TARGET_DIR:-}" ] && profile+=(--target-dir "$FUZZ_TARGET_DIR")
 
 build() {
-    cargo "$toolchain" fuzz build --fuzz-dir "$fuzz_dir" -s "$sanitizer" "${profile[@]}" "$@"
+    cargo "${toolchain[@]}" fuzz build --fuzz-dir "$fuzz_dir" -s "$sanitizer" "${profile[@]}" "$@"
 }
 
 # run TARGET FLAGS...: one libFuzzer run over a scratch corpus and the committed seeds.
@@ -45,7 +47,7 @@ run() {
     local t=$1
     shift
     mkdir -p "$work/$t" "$fuzz_dir/artifacts/$t"
-    cargo "$toolchain" fuzz run --fuzz-dir "$fuzz_dir" -s "$sanitizer" "${profile[@]}" "$t" \
+    cargo "${toolchain[@]}" fuzz run --fuzz-dir "$fuzz_dir" -s "$sanitizer" "${profile[@]}" "$t" \
         "$work/$t" "tests/fuzz/corpus/$t" -- \
         -max_len=65536 -timeout=10 -rss_limit_mb=4096 \
         -artifact_prefix="$fuzz_dir/artifacts/$t/" -print_final_stats=1 "$@"
@@ -70,7 +72,7 @@ long)
     build
     printf '| target | executions | crashes | seconds | toolchain, sanitizer |\n|---|---|---|---|---|\n' >"$work/table"
     for t in "${targets[@]}"; do
-        echo "== fuzz long: $t ($runs runs, $toolchain, -s $sanitizer)"
+        echo "== fuzz long: $t ($runs runs, ${toolchain[*]:-default toolchain}, -s $sanitizer)"
         start=$(date +%s)
         status=0
         run "$t" -runs="$runs" >"$work/$t.log" 2>&1 || status=$?
@@ -79,7 +81,7 @@ long)
         crashes=$(find "$fuzz_dir/artifacts/$t" -type f -newermt "@$start" | wc -l)
         tail -n 3 "$work/$t.log"
         [ "$status" -eq 0 ] || echo "fuzz target $t exited with $status (see its artifacts)"
-        echo "| $t | $execs | $crashes | $secs | ${toolchain#+}, $sanitizer |" >>"$work/table"
+        echo "| $t | $execs | $crashes | $secs | ${toolchain[*]:-+stable}, $sanitizer |" >>"$work/table"
     done
     cat "$work/table"
     ;;
