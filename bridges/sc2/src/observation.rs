@@ -188,21 +188,28 @@ pub fn raw(planes: &mut [u8], r: usize, area: &Area, obs: &Observation, selected
     for u in &raw.units {
         let Some(p) = u.pos else { continue };
         let (x, y) = (p.x.unwrap_or(0.0), p.y.unwrap_or(0.0));
-        let rad = (u.radius.unwrap_or(0.5) / cell_w).ceil().max(0.0) as i64;
+        // A disc of 2r cells covers the whole grid from any cell in it: a larger radius (a
+        // server can send any float) changes nothing and must not cost more.
+        let rad = ((u.radius.unwrap_or(0.5) / cell_w).ceil().max(0.0) as i64).min(2 * r as i64);
         let (cx, cy) = area.cell(r, x, y);
+        let (cx, cy) = (cx as i64, cy as i64);
         let alliance = u.alliance.unwrap_or(0);
         let is_sel = selected.contains(&u.tag.unwrap_or(0));
-        for dy in -rad..=rad {
-            for dx in -rad..=rad {
+        let last = r as i64 - 1;
+        for gy in (cy - rad).max(0)..=(cy + rad).min(last) {
+            for gx in (cx - rad).max(0)..=(cx + rad).min(last) {
+                let (dx, dy) = (gx - cx, gy - cy);
                 if dx * dx + dy * dy > rad * rad {
                     continue;
                 }
-                let (gx, gy) = (cx as i64 + dx, cy as i64 + dy);
-                if gx < 0 || gy < 0 || gx >= r as i64 || gy >= r as i64 {
-                    continue;
-                }
-                let i = gy as usize * r + gx as usize;
-                paint(planes, r, i, alliance, is_sel, u);
+                paint(
+                    planes,
+                    r,
+                    gy as usize * r + gx as usize,
+                    alliance,
+                    is_sel,
+                    u,
+                );
             }
         }
     }

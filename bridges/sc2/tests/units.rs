@@ -170,3 +170,49 @@ fn mini_games_resolve() {
     }
     assert_eq!(MiniGame::from_name("Ladder/AbyssalReefLE.SC2Map"), None);
 }
+
+/// A raw unit's disc is clipped to the grid: a radius of any size (1e30 from a fuzzed frame
+/// once overflowed `dx * dx` and would have looped for ever) paints the whole grid, once,
+/// and a small one only its own cells.
+#[test]
+fn a_huge_unit_radius_paints_the_grid_and_ends() {
+    use sc2::observation::{CH_ENEMY, PLANES, raw};
+    use sc2::proto::{Observation, ObservationRaw, Point, Unit};
+    let unit = |radius: f32| Unit {
+        tag: Some(1),
+        alliance: Some(4),
+        pos: Some(Point {
+            x: Some(32.0),
+            y: Some(32.0),
+            z: None,
+        }),
+        radius: Some(radius),
+        ..Default::default()
+    };
+    let area = Area {
+        x0: 0.0,
+        y0: 0.0,
+        x1: 64.0,
+        y1: 64.0,
+    };
+    let r = 16;
+    let enemy = |radius: f32| {
+        let obs = Observation {
+            raw_data: Some(ObservationRaw {
+                units: vec![unit(radius)],
+                ..Default::default()
+            }),
+            ..Default::default()
+        };
+        let mut planes = vec![0u8; PLANES.len() * r * r];
+        raw(&mut planes, r, &area, &obs, &[]);
+        planes[CH_ENEMY * r * r..(CH_ENEMY + 1) * r * r]
+            .iter()
+            .filter(|&&v| v > 0)
+            .count()
+    };
+    assert_eq!(enemy(1e30), r * r);
+    assert_eq!(enemy(f32::INFINITY), r * r);
+    assert_eq!(enemy(f32::NAN), 1, "a NaN radius is a point");
+    assert!((2..r * r / 4).contains(&enemy(4.0)), "{}", enemy(4.0));
+}
