@@ -6,7 +6,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use bot_host_nn::NnError;
-use bot_host_nn::checkpoint::{Checkpoint, CheckpointMeta, SpecFingerprint, write_atomic};
+use bot_host_nn::checkpoint::{
+    Checkpoint, CheckpointMeta, SpecFingerprint, remove_stale_temporaries, write_atomic,
+};
 use bot_host_policy::{Agent, EpisodeRow, VecEnv};
 use bot_host_sdk::{Rng, rng::mix_seed};
 use serde::Serialize;
@@ -84,6 +86,11 @@ pub trait TrainHooks {
     fn on_progress(&mut self, p: &Progress);
     /// Checked between iterations; `true` saves a checkpoint and final.safetensors and stops.
     fn should_stop(&self) -> bool;
+    /// Once, before training, on a resumed run: the checkpoint it starts from (`None`: none
+    /// in the folder validates, so it starts over) and the damaged newer ones it skipped.
+    fn on_resume(&mut self, from: Option<&Checkpoint>, damaged: &[NnError]) {
+        let _ = (from, damaged);
+    }
 }
 
 /// Hooks that print nothing and never stop.
@@ -222,17 +229,6 @@ pub fn checkpoints(dir: &Path) -> Vec<(u64, PathBuf)> {
     v
 }
 
-/// Remove what a killed run leaves behind: `.<file>.tmp-<pid>` files of [`write_atomic`]
-/// that were never renamed into place. Only this run writes into its folder.
-fn remove_stale_temporaries(dir: &Path) {
-    for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
-        let name = e.file_name().to_string_lossy().into_owned();
-        if name.starts_with('.') && name.contains(".tmp-") {
-            let _ = std::fs::remove_file(e.path());
-        }
-    }
-}
-
 /// The checkpoint a `--resume` of `dir` starts from: the newest `checkpoint-<n>` that loads
 /// and validates. Newer ones that do not (damaged by something else: every write here is
 /// atomic) come back with their errors, for the caller to report; they are left in place.
@@ -297,7 +293,9 @@ pub fn train_with_expert(
         ));
     }
     let resume = if cfg.resume {
-        resume_point(out_dir).0
+        let (from, damaged) = resume_point(out_dir);
+        hooks.on_resume(from.as_ref(), &damaged);
+        from
     } else {
         None
     };

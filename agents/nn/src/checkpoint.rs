@@ -17,7 +17,7 @@ use tch::{Tensor, nn::VarStore};
 
 use crate::NnError;
 use crate::safetensors::{bad, decode, encode};
-pub use crate::safetensors::{fnv1a64, write_atomic};
+pub use crate::safetensors::{fnv1a64, remove_stale_temporaries, write_atomic};
 
 /// The format tag in the metadata.
 pub const FORMAT: &str = "bot-host-checkpoint/1";

@@ -55,6 +55,17 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), NnError> {
     result.map_err(io)
 }
 
+/// Remove the temporaries [`write_atomic`] left in `dir` when its process was killed before
+/// the rename (`.<file>.tmp-<pid>`). For a folder only one writer uses.
+pub fn remove_stale_temporaries(dir: &Path) {
+    for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name.starts_with('.') && name.contains(".tmp-") {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
+
 pub fn dtype(kind: Kind) -> Option<&'static str> {
     match kind {
         Kind::Float => Some("F32"),

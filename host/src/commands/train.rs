@@ -7,6 +7,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, bail};
 use bot_host_learners::{Progress, TrainConfig, TrainHooks, Versus, names, train_with_expert};
+use bot_host_nn::NnError;
+use bot_host_nn::checkpoint::Checkpoint;
 use bot_host_policy::{Agent, Delegate, PoolEnv, VecEnv};
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -70,6 +72,23 @@ impl TrainHooks for BarHooks {
 
     fn should_stop(&self) -> bool {
         self.stop.load(Ordering::SeqCst)
+    }
+
+    fn on_resume(&mut self, from: Option<&Checkpoint>, damaged: &[NnError]) {
+        // On stderr whether or not the bar is drawn (it is hidden when stderr is no terminal).
+        self.bar.suspend(|| {
+            for e in damaged {
+                eprintln!("skipping a damaged checkpoint: {e}");
+            }
+            match from {
+                Some(c) => eprintln!(
+                    "resuming from {} ({} env steps)",
+                    c.path.display(),
+                    c.meta.env_steps
+                ),
+                None => eprintln!("nothing to resume: training from the start"),
+            }
+        });
     }
 }
 
@@ -176,23 +195,6 @@ pub fn run(search: &SearchPath, args: &TrainArgs) -> anyhow::Result<ExitCode> {
             }
             _ => Box::new(env),
         });
-    }
-    if args.resume {
-        let (from, damaged) = bot_host_learners::resume_point(&args.out);
-        for e in &damaged {
-            eprintln!("skipping a damaged checkpoint: {e}");
-        }
-        match from {
-            Some(c) => eprintln!(
-                "resuming from {} ({} env steps)",
-                c.path.display(),
-                c.meta.env_steps
-            ),
-            None => eprintln!(
-                "nothing to resume in {}: training from the start",
-                args.out.display()
-            ),
-        }
     }
     let cfg = TrainConfig {
         steps: args.steps,

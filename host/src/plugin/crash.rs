@@ -37,7 +37,8 @@ static FILES: [OnceLock<Box<[u8]>>; SLOTS] = [const { OnceLock::new() }; SLOTS];
 static NAMES: [OnceLock<Box<[u8]>>; SLOTS] = [const { OnceLock::new() }; SLOTS];
 static REGISTERED: AtomicUsize = AtomicUsize::new(0);
 /// The handlers that were installed before ours, one per entry of [`FATAL`].
-static PREVIOUS: [OnceLock<libc::sigaction>; FATAL.len()] = [const { OnceLock::new() }; 5];
+static PREVIOUS: [OnceLock<libc::sigaction>; FATAL.len()] =
+    [const { OnceLock::new() }; FATAL.len()];
 /// Only the first fatal signal is reported (an abort after a stack-overflow report is not).
 static REPORTED: AtomicBool = AtomicBool::new(false);
 /// Set once that report is written: a second faulting thread (every worker of a pool can hit
