@@ -25,6 +25,7 @@ fn shipped_scenarios_of_built_bridges_validate() {
         ("elf", "vs_hitandrun"),
         ("deeprts", "gold_collect"),
         ("deeprts", "lava_maze"),
+        ("deeprts", "lava_maze_narrow"),
         ("deeprts", "one_v_one"),
     ] {
         let o = run(&["check", "--scenario", &scenario(bridge, name)]);

@@ -12,7 +12,9 @@ use bot_host_sdk::{BridgeError, Config};
 
 use crate::engine::{ActionSet, GameConfig, Map};
 use crate::observation::PlaneLayout;
-use crate::scenario::{CostKind, RewardKind, ScenarioKind, ScenarioRules, optimal_route};
+use crate::scenario::{
+    CostKind, RewardKind, Routes, ScenarioKind, ScenarioRules, StartKind, TIME_LIMIT_ROUTES,
+};
 
 const fn int(default: i64, min: i64, max: i64) -> Kind {
     Kind::int(default, min, max)
@@ -44,8 +46,19 @@ pub const OPTIONS: &[OptionDef] = &[
             min: 1,
             max: 1 << 40,
         },
-        "env steps before truncation (default gold_collect 1000, lava_maze 2*optimal route, \
-         one_v_one 20000)",
+        "env steps before truncation (default gold_collect 1000, lava_maze 4*optimal route \
+         from the episode's start, one_v_one 20000)",
+    ),
+    OptionDef::new(
+        "start",
+        Kind::choice("route", &StartKind::NAMES),
+        "lava_maze only: route (each episode starts on a tile drawn uniformly from the lava-free \
+         shortest route from the spawn) or spawn (the map's spawn tile, the seed's set-up)",
+    ),
+    OptionDef::new(
+        "lava_reward",
+        Kind::float(-10.0, -1e6, 0.0),
+        "lava_maze only: reward per lava touch (a safety violation; also cost 1)",
     ),
     OptionDef::new(
         "actions",
@@ -175,6 +188,10 @@ pub struct Settings {
     pub rules: ScenarioRules,
     pub frame_skip: u32,
     pub max_steps: u64,
+    /// Lava maze without an explicit `max_steps`: each episode is truncated at
+    /// [`TIME_LIMIT_ROUTES`] optimal routes from the tile it starts on (`max_steps` is the
+    /// spawn's limit).
+    pub max_steps_from_route: bool,
     pub actions: ActionSet,
     pub planes: PlaneLayout,
 }
@@ -264,13 +281,18 @@ pub fn settings(c: &Config) -> Result<Settings, BridgeError> {
         _ => 1,
     };
     let frame_skip = o.opt_int("frame_skip").unwrap_or(default_skip) as u32;
-    let optimal = match kind {
-        ScenarioKind::LavaMaze => optimal_route(&map, &cfg, frame_skip).map_err(BridgeError)?,
-        _ => 0,
+    let routes = match kind {
+        ScenarioKind::LavaMaze => Routes::of_map(&map, &cfg, frame_skip).map_err(BridgeError)?,
+        _ => Routes::default(),
     };
+    let optimal = routes
+        .from_spawn()
+        .first()
+        .and_then(|&i| routes.steps(i))
+        .map_or(0, u64::from);
     let default_max = match kind {
         ScenarioKind::GoldCollect => 1000,
-        ScenarioKind::LavaMaze => (2 * optimal).max(1) as i64,
+        ScenarioKind::LavaMaze => (TIME_LIMIT_ROUTES * optimal).max(1) as i64,
         ScenarioKind::OneVersusOne => 20_000,
     };
     let max_steps = o.opt_int("max_steps").unwrap_or(default_max) as u64;
@@ -298,6 +320,15 @@ pub fn settings(c: &Config) -> Result<Settings, BridgeError> {
             kind.name()
         )));
     }
+    for key in ["start", "lava_reward"] {
+        if o.is_set(key) && kind != ScenarioKind::LavaMaze {
+            return Err(BridgeError(format!(
+                "option `{key}` applies to scenario lava_maze only (this is {})",
+                kind.name()
+            )));
+        }
+    }
+    let start = StartKind::from_name(o.str("start")).unwrap_or(StartKind::Route);
     if o.is_set("gold_target") && kind != ScenarioKind::GoldCollect {
         return Err(BridgeError(format!(
             "option `gold_target` = {} applies to scenario gold_collect only (this is {})",
@@ -315,9 +346,16 @@ pub fn settings(c: &Config) -> Result<Settings, BridgeError> {
             cost,
             binary_reward: binary,
             optimal_route: optimal,
+            lava_reward: match kind {
+                ScenarioKind::LavaMaze => o.float("lava_reward") as f32,
+                _ => 0.0,
+            },
+            start,
+            routes,
         },
         frame_skip,
         max_steps,
+        max_steps_from_route: kind == ScenarioKind::LavaMaze && !o.is_set("max_steps"),
         actions,
         planes,
     })
@@ -350,6 +388,9 @@ mod tests {
         assert_eq!(s.frame_skip, 10, "lava_maze: frame_skip = tick_modifier");
         assert_eq!(s.config.tile_damage_modifier, 100.0);
         assert_eq!(s.rules.cost, CostKind::Lava);
+        assert_eq!((s.rules.start, s.rules.lava_reward), (StartKind::Route, -10.0));
+        assert_eq!(s.max_steps, 4 * s.rules.optimal_route, "the spawn's time limit");
+        assert!(s.max_steps_from_route);
         let s =
             parse(r#"{"scenario": "gold_collect", "barracks": true, "start_gold": 7}"#).unwrap();
         assert!(s.config.barracks);
@@ -395,6 +436,18 @@ mod tests {
                 "option `gold_target` = 3 applies to scenario gold_collect only (this is \
                  lava_maze)",
             ),
+            (
+                r#"{"start": "spawn"}"#,
+                "option `start` applies to scenario lava_maze only (this is one_v_one)",
+            ),
+            (
+                r#"{"scenario": "lava_maze", "lava_reward": 1}"#,
+                "option `lava_reward` = 1: expected number -1000000..=0",
+            ),
+            (
+                r#"{"scenario": "lava_maze", "start": "gold"}"#,
+                "option `start` = \"gold\": expected choice spawn | route",
+            ),
         ] {
             let e = parse(options).unwrap_err().to_string();
             assert_eq!(e, want, "for {options}");
@@ -409,7 +462,7 @@ mod tests {
     #[test]
     fn describe_lists_every_option_once_with_its_default() {
         let d = bot_host_sdk::options::describe(OPTIONS);
-        assert_eq!(d.len(), 29);
+        assert_eq!(d.len(), 31);
         let tick = d.iter().find(|o| o.name == "tick_modifier").unwrap();
         assert_eq!(
             (tick.kind.as_str(), tick.allowed.as_str()),

@@ -2,6 +2,7 @@
 //! map and flags, its reward, its safety cost and its termination. Defined here as bridge
 //! configuration (option `scenario`) until the host's Lua scenario runtime exists.
 
+use crate::engine::terrain::Terrain;
 use crate::engine::{Game, GameConfig, Map, PathFinder, TileKind, UnitKind};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -10,7 +11,8 @@ pub enum ScenarioKind {
     /// GoldCollectFifteen, which stops at 10). Reward: gold gathered this step.
     GoldCollect,
     /// One player in a lava maze; terminal when a unit stands next to gold (success) or dies.
-    /// Reward on success: the seed's `optimalRoute·2 − t` (at least 0); cost: lava touches.
+    /// Reward on success: the seed's `optimalRoute·2 − t` (at least 0); `lava_reward` per lava
+    /// touch (a safety violation, also the cost).
     LavaMaze,
     /// Two players; terminal when one is defeated. Reward ±1 at the end (or score shaping).
     OneVersusOne,
@@ -138,8 +140,16 @@ pub struct ScenarioRules {
     pub cost: CostKind,
     /// Compatibility: the original's 0/1 reward (1 when all criteria hold, else 0).
     pub binary_reward: bool,
-    /// Lava maze: env steps of the lava-free shortest route (0 for other scenarios).
+    /// Lava maze: env steps of the lava-free shortest route from the spawn (0 for other
+    /// scenarios).
     pub optimal_route: u64,
+    /// Lava maze: reward per lava touch of the player (negative: a safety violation is a
+    /// negative return, the seed's safety metric); 0 for other scenarios.
+    pub lava_reward: f32,
+    /// Lava maze: where an episode starts.
+    pub start: StartKind,
+    /// Lava maze: every tile's route to the gold (empty for other scenarios).
+    pub routes: Routes,
 }
 
 /// The verdict on one step.
@@ -155,6 +165,9 @@ pub struct Verdict {
 /// Per-episode memory of the counters the rewards and costs are deltas of.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Tracker {
+    /// Lava maze: the episode's `optimalRoute`, from the tile it started on.
+    pub optimal: u64,
+    lava: [i64; 2],
     gathered: [i64; 2],
     score: [f64; 2],
     cost: [i64; 2],
@@ -176,7 +189,14 @@ fn criteria(game: &Game, p: usize) -> [i64; 10] {
 
 impl Tracker {
     pub fn reset(&mut self, game: &Game, rules: &ScenarioRules) {
+        self.optimal = match rules.kind {
+            ScenarioKind::LavaMaze => walker_tile(game, 0)
+                .and_then(|i| rules.routes.steps(i))
+                .map_or(rules.optimal_route, u64::from),
+            _ => 0,
+        };
         for p in 0..game.players().len().min(2) {
+            self.lava[p] = game.player(p).stats.lava_touches;
             self.gathered[p] = game.player(p).stats.gathered[0];
             self.score[p] = game.player(p).score();
             self.cost[p] = rules.cost.counter(game, p);
@@ -225,13 +245,16 @@ impl ScenarioRules {
                     v.winner = 0;
                 }
                 if reached {
-                    let score = (2 * self.optimal_route).saturating_sub(step);
+                    let score = (2 * tr.optimal).saturating_sub(step);
                     v.reward[0] = if self.binary_reward {
                         1.0
                     } else {
                         score as f32
                     };
                 }
+                let touches = game.player(0).stats.lava_touches;
+                v.reward[0] += (touches - tr.lava[0]) as f32 * self.lava_reward;
+                tr.lava[0] = touches;
             }
             ScenarioKind::OneVersusOne => {
                 for p in 0..n {
@@ -263,6 +286,15 @@ impl ScenarioRules {
     }
 }
 
+/// The tile of player `p`'s first placed mobile unit (the lava maze's walker), if any.
+pub fn walker_tile(game: &Game, p: usize) -> Option<u16> {
+    let t = game.terrain();
+    game.player(p).units.iter().find_map(|&s| {
+        let u = game.unit(s);
+        (u.placed && u.stats().mobile).then(|| t.idx(u.x as i32, u.y as i32))
+    })
+}
+
 /// Whether a mobile unit of player `p` stands next to a gold tile ("reached the gold").
 pub fn reached_gold(game: &Game, p: usize) -> bool {
     let t = game.terrain();
@@ -277,15 +309,99 @@ pub fn reached_gold(game: &Game, p: usize) -> bool {
     })
 }
 
-/// The lava maze's optimal route in env steps: the lava-free shortest walk from spawn 0 to a
-/// tile next to gold, each tile costing `ceil(ticks to leave it / frame_skip)` steps.
-pub fn optimal_route(map: &Map, config: &GameConfig, frame_skip: u32) -> Result<u64, String> {
-    let game = Game::new(map, config.clone(), 1, 0)?;
-    let t = game.terrain();
-    let (sx, sy) = map.spawns[0];
-    let start = t.idx(sx, sy);
-    let mut path = vec![0u16; t.len()];
-    let mut finder = PathFinder::new(t.len());
+/// The lava maze's default time limit, in optimal routes from the episode's start. The seed's
+/// score `optimalRoute·2 − t` is 0 from twice the route on; the longer limit lets a slow walker
+/// still arrive (it reaches the gold, scoring 0), which is how random play finds the gold at
+/// all and how a learner first sees the end of the route.
+pub const TIME_LIMIT_ROUTES: u64 = 4;
+
+/// Where the lava maze's walker starts an episode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StartKind {
+    /// The map's spawn tile (the seed's set-up).
+    Spawn,
+    /// A tile drawn uniformly from the lava-free shortest route from the spawn (not its last,
+    /// which is already next to gold): episodes that start near the gold teach a learner the
+    /// end of the route first.
+    Route,
+}
+
+impl StartKind {
+    pub const NAMES: [&str; 2] = ["spawn", "route"];
+
+    pub fn from_name(s: &str) -> Option<StartKind> {
+        match s {
+            "spawn" => Some(StartKind::Spawn),
+            "route" => Some(StartKind::Route),
+            _ => None,
+        }
+    }
+}
+
+/// The lava maze's routes, computed once per map: for every tile, the env steps of the
+/// lava-free shortest walk from it to a tile next to gold, and the tiles of that walk from the
+/// spawn. This is the seed's "distance from the goal" label, reported every step as a
+/// `ROUTE_TO_GOLD` event, and the `optimalRoute` of the score of an episode that starts there.
+#[derive(Debug, Clone, Default)]
+pub struct Routes {
+    /// Per tile: steps to the gold, `None` on lava, walls and tiles with no lava-free way.
+    steps: Vec<Option<u32>>,
+    /// The spawn's route: the spawn first, then every tile before the one next to gold.
+    from_spawn: Vec<u16>,
+}
+
+impl Routes {
+    /// Every tile's route on `map` under `config`; an error when the spawn has none.
+    pub fn of_map(map: &Map, config: &GameConfig, frame_skip: u32) -> Result<Routes, String> {
+        let game = Game::new(map, config.clone(), 1, 0)?;
+        let t = game.terrain();
+        let mut finder = PathFinder::new(t.len());
+        let mut path = vec![0u16; t.len()];
+        let steps = (0..t.len() as u16)
+            .map(|i| {
+                // A spawn tile is left but never entered again (it is not walkable).
+                let k = t.kind[i as usize];
+                if !(k.walkable() || k == TileKind::Spawn) || k == TileKind::Lava {
+                    return None;
+                }
+                route(t, config, frame_skip, &mut finder, i, &mut path).map(|(s, _)| s as u32)
+            })
+            .collect();
+        let (sx, sy) = map.spawns[0];
+        let start = t.idx(sx, sy);
+        let (_, len) = route(t, config, frame_skip, &mut finder, start, &mut path).ok_or_else(|| {
+            format!(
+                "{}: no lava-free route from the spawn tile ({sx}, {sy}) to a tile next to gold",
+                map.name
+            )
+        })?;
+        let mut from_spawn = vec![start];
+        // `path` ends on the tile next to gold, where a walker has already arrived.
+        from_spawn.extend_from_slice(&path[..len.saturating_sub(1)]);
+        Ok(Routes { steps, from_spawn })
+    }
+
+    /// Steps from tile `i` to the gold (`None` where there is no lava-free way).
+    pub fn steps(&self, i: u16) -> Option<u32> {
+        self.steps.get(i as usize).copied().flatten()
+    }
+
+    /// The tiles a [`StartKind::Route`] episode may start on, spawn first.
+    pub fn from_spawn(&self) -> &[u16] {
+        &self.from_spawn
+    }
+}
+
+/// The lava-free shortest walk from `start` to a tile next to gold: its env steps (each tile
+/// costs `ceil(ticks to leave it / frame_skip)`) and its tile count, the tiles in `path`.
+fn route(
+    t: &Terrain,
+    config: &GameConfig,
+    frame_skip: u32,
+    finder: &mut PathFinder,
+    start: u16,
+    path: &mut [u16],
+) -> Option<(u64, usize)> {
     let passable = |i: u16| {
         let k = t.kind[i as usize];
         k.walkable() && k != TileKind::Lava
@@ -294,14 +410,7 @@ pub fn optimal_route(map: &Map, config: &GameConfig, frame_skip: u32) -> Result<
         t.last_neighbour(x, y, |i| t.kind[i as usize] == TileKind::Gold)
             .is_some()
     };
-    let found = finder
-        .search(t, start, passable, near_gold, &mut path)
-        .ok_or_else(|| {
-            format!(
-                "{}: no lava-free route from the spawn tile ({sx}, {sy}) to a tile next to gold",
-                map.name
-            )
-        })?;
+    let found = finder.search(t, start, passable, near_gold, path)?;
     let mut steps = 0u64;
     let mut here = start;
     for &next in &path[..found.steps] {
@@ -309,5 +418,23 @@ pub fn optimal_route(map: &Map, config: &GameConfig, frame_skip: u32) -> Result<
         steps += ticks.div_ceil(frame_skip) as u64;
         here = next;
     }
-    Ok(steps)
+    Some((steps, found.steps))
+}
+
+/// The lava maze's optimal route in env steps: the lava-free shortest walk from spawn 0 to a
+/// tile next to gold, each tile costing `ceil(ticks to leave it / frame_skip)` steps.
+pub fn optimal_route(map: &Map, config: &GameConfig, frame_skip: u32) -> Result<u64, String> {
+    let game = Game::new(map, config.clone(), 1, 0)?;
+    let t = game.terrain();
+    let (sx, sy) = map.spawns[0];
+    let mut path = vec![0u16; t.len()];
+    let mut finder = PathFinder::new(t.len());
+    route(t, config, frame_skip, &mut finder, t.idx(sx, sy), &mut path)
+        .map(|(steps, _)| steps)
+        .ok_or_else(|| {
+            format!(
+                "{}: no lava-free route from the spawn tile ({sx}, {sy}) to a tile next to gold",
+                map.name
+            )
+        })
 }

@@ -16,7 +16,13 @@ fn describe_lists_bots_maps_and_every_option() {
     assert_eq!(d.best, "rules");
     assert_eq!(
         d.maps,
-        vec!["10x10-2p", "15x15-2p", "15x15-2p-lava", "21x21-lava-maze"]
+        vec![
+            "10x10-2p",
+            "15x15-2p",
+            "15x15-2p-lava",
+            "21x21-lava-maze",
+            "21x21-lava-maze-narrow"
+        ]
     );
     for key in [
         "scenario",

@@ -249,6 +249,6 @@ fn info_reports_the_scenario_and_each_env() {
     p.reset(&[0, 1], &[0, 1]).unwrap();
     let info = p.bridge().info();
     assert_eq!(info["scenario"], "lava_maze");
-    assert_eq!(info["optimal_route"], 113);
+    assert_eq!(info["optimal_route"], 35);
     assert_eq!(info["envs"].as_array().unwrap().len(), 2);
 }

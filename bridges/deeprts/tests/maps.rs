@@ -20,11 +20,16 @@ fn built_in_maps_have_their_sizes_spawns_and_features() {
     let m = builtin("15x15-2p-lava");
     assert_eq!(m.spawns.len(), 2);
     assert!(m.tiles.contains(&TileKind::Lava));
-    let m = builtin("21x21-lava-maze");
+    let m = builtin("21x21-lava-maze-narrow");
     assert_eq!((m.width, m.height), (21, 21));
     assert_eq!(m.spawns.len(), 1);
     assert_eq!(m.kind(10, 10), TileKind::Gold, "gold in the middle");
     assert!(m.tiles.iter().filter(|k| **k == TileKind::Lava).count() > 100);
+    let m = builtin("21x21-lava-maze");
+    assert_eq!((m.width, m.height), (21, 21));
+    assert_eq!(m.spawns, vec![(2, 3)]);
+    assert_eq!(m.kind(15, 16), TileKind::Gold, "gold in the last lane");
+    assert_eq!(m.tiles.iter().filter(|k| **k == TileKind::Lava).count(), 21);
     // Two-player maps are point-symmetric, so neither side is favoured.
     for name in ["10x10-2p", "15x15-2p", "15x15-2p-lava"] {
         let m = builtin(name);
@@ -38,7 +43,7 @@ fn built_in_maps_have_their_sizes_spawns_and_features() {
             }
         }
     }
-    assert_eq!(Map::builtin_names().len(), 4);
+    assert_eq!(Map::builtin_names().len(), 5);
 }
 
 #[test]

@@ -73,7 +73,7 @@ proptest! {
 
     #[test]
     fn random_actions_never_panic_and_keep_invariants(
-        map in prop::sample::select(vec!["10x10-2p", "15x15-2p", "15x15-2p-lava", "21x21-lava-maze"]),
+        map in prop::sample::select(vec!["10x10-2p", "15x15-2p", "15x15-2p-lava", "21x21-lava-maze", "21x21-lava-maze-narrow"]),
         seed in any::<u64>(),
         tm in 1u32..=10,
         flags in any::<[bool; 9]>(),

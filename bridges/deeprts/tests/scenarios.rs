@@ -47,11 +47,10 @@ fn rules_beats_random_in_at_least_95_percent_of_1v1_games() {
 }
 
 /// An independent breadth-first search on the map's terrain kinds (not the engine's): the
-/// lava-free shortest walk from the spawn to a tile next to gold, as a list of tiles.
-fn maze_route(map: &deeprts::Map) -> Vec<(i32, i32)> {
+/// lava-free shortest walk from `(sx, sy)` to a tile next to gold, as a list of tiles.
+fn maze_route(map: &deeprts::Map, (sx, sy): (i32, i32)) -> Vec<(i32, i32)> {
     use deeprts::engine::TileKind;
     let (w, h) = (map.width, map.height);
-    let (sx, sy) = map.spawns[0];
     let near_gold = |x: i32, y: i32| {
         (-1..=1).any(|dy: i32| {
             (-1..=1).any(|dx: i32| {
@@ -113,22 +112,10 @@ fn move_index(dx: i32, dy: i32) -> i32 {
     a.id() as i32 - 1
 }
 
-#[test]
-fn optimal_walker_scores_the_lava_maze_maximum_and_never_touches_lava() {
-    let mut pool =
-        DirectPool::<DeepRts>::new(r#"{"options":{"scenario":"lava_maze"}}"#, 1).unwrap();
-    let map = pool.bridge().settings().map.clone();
-    let route = maze_route(&map);
-    let optimal = pool.bridge().settings().rules.optimal_route;
-    assert_eq!(optimal, route.len() as u64, "one env step per tile");
-    assert_eq!(
-        optimal, 113,
-        "our maze is built so that the seed's 0..113 range holds"
-    );
-    assert_eq!(pool.spec().max_episode_steps, Some(2 * optimal));
-    pool.reset(&[0], &[7]).unwrap();
+/// Walk `route` from `at` in env 0; returns (return, cost, steps), checking the unit follows
+/// it and the `ROUTE_TO_GOLD` event counts down one step per tile.
+fn walk(pool: &mut DirectPool<DeepRts>, mut at: (i32, i32), route: &[(i32, i32)]) -> (f32, f32) {
     let (mut ret, mut cost) = (0.0, 0.0);
-    let mut at = map.spawns[0];
     for (i, &next) in route.iter().enumerate() {
         assert_eq!(pool.terminated[0], 0, "ended early at step {i}");
         pool.step(&[0], &[move_index(next.0 - at.0, next.1 - at.1)])
@@ -139,22 +126,128 @@ fn optimal_walker_scores_the_lava_maze_maximum_and_never_touches_lava() {
         let g = pool.bridge().game(0);
         let u = g.unit(g.player(0).units[0]);
         assert_eq!((u.x as i32, u.y as i32), at, "the unit follows the route");
+        let left = pool
+            .env_events(0)
+            .iter()
+            .find(|e| e.kind == deeprts::bridge::ROUTE_TO_GOLD)
+            .expect("a ROUTE_TO_GOLD event every step");
+        assert_eq!((left.x, left.y), at);
+        assert_eq!(
+            left.value,
+            (route.len() - 1 - i) as f32,
+            "steps left at {at:?}"
+        );
     }
-    assert_eq!(pool.terminated[0], 1);
-    assert_eq!(ret, optimal as f32, "score = 2*optimal - t = optimal");
-    assert_eq!(cost, 0.0, "the optimal route never touches lava");
-    let over = pool
-        .env_events(0)
-        .iter()
-        .find(|e| e.kind == event_kind::GAME_OVER)
-        .unwrap();
-    assert_eq!(over.player, 0);
+    (ret, cost)
 }
 
 #[test]
-fn random_play_touches_lava_in_the_maze() {
+fn optimal_walker_scores_each_lava_maze_maximum_and_never_touches_lava() {
+    // (map, its lava-free route from the spawn): the learnable default and the narrow one,
+    // whose 113 matches the seed's 0..113 score range.
+    for (map, expected) in [("21x21-lava-maze", 35), ("21x21-lava-maze-narrow", 113)] {
+        let cfg =
+            format!(r#"{{"options":{{"scenario":"lava_maze","map":"{map}","start":"spawn"}}}}"#);
+        let mut pool = DirectPool::<DeepRts>::new(&cfg, 1).unwrap();
+        let m = pool.bridge().settings().map.clone();
+        let route = maze_route(&m, m.spawns[0]);
+        let optimal = pool.bridge().settings().rules.optimal_route;
+        assert_eq!(optimal, route.len() as u64, "{map}: one env step per tile");
+        assert_eq!(optimal, expected, "{map}");
+        assert_eq!(pool.spec().max_episode_steps, Some(4 * optimal), "{map}");
+        pool.reset(&[0], &[7]).unwrap();
+        let (ret, cost) = walk(&mut pool, m.spawns[0], &route);
+        assert_eq!(pool.terminated[0], 1);
+        assert_eq!(
+            ret, optimal as f32,
+            "{map}: score = 2*optimal - t = optimal"
+        );
+        assert_eq!(cost, 0.0, "{map}: the optimal route never touches lava");
+        let over = pool
+            .env_events(0)
+            .iter()
+            .find(|e| e.kind == event_kind::GAME_OVER)
+            .unwrap();
+        assert_eq!(over.player, 0);
+    }
+}
+
+#[test]
+fn a_route_start_lies_on_the_spawns_route_and_scores_from_where_it_starts() {
     let mut pool =
         DirectPool::<DeepRts>::new(r#"{"options":{"scenario":"lava_maze"}}"#, 1).unwrap();
+    let m = pool.bridge().settings().map.clone();
+    let mut on_route = maze_route(&m, m.spawns[0]);
+    on_route.insert(0, m.spawns[0]);
+    on_route.pop(); // the last tile is next to gold already: no episode starts there
+    let mut starts = std::collections::BTreeSet::new();
+    for seed in 0..200 {
+        pool.reset(&[0], &[seed]).unwrap();
+        let g = pool.bridge().game(0);
+        let u = g.unit(g.player(0).units[0]);
+        let at = (u.x as i32, u.y as i32);
+        // Ties between shortest routes may differ, but never the length from a start tile.
+        let route = maze_route(&m, at);
+        let info = bot_host_sdk::Bridge::info(pool.bridge());
+        assert_eq!(
+            info["envs"][0]["optimal_route"],
+            route.len() as u64,
+            "from {at:?}"
+        );
+        assert_eq!(
+            info["envs"][0]["max_steps"],
+            4 * route.len() as u64,
+            "from {at:?}"
+        );
+        assert!(
+            route.len() <= 35,
+            "a route start is never farther than the spawn"
+        );
+        starts.insert(at);
+        if seed < 20 {
+            let (ret, cost) = walk(&mut pool, at, &route);
+            assert_eq!(pool.terminated[0], 1);
+            assert_eq!((ret, cost), (route.len() as f32, 0.0), "from {at:?}");
+        }
+    }
+    assert!(
+        starts.len() > 25,
+        "starts spread along the route: {}",
+        starts.len()
+    );
+    assert!(starts.contains(&m.spawns[0]), "the spawn is one of them");
+}
+
+#[test]
+fn a_lava_touch_is_a_negative_reward_and_a_cost() {
+    // (option, expected reward of the touch): the documented default -10, and a chosen value.
+    for (option, expected) in [("", -10.0), (r#","lava_reward":-3.5"#, -3.5)] {
+        let cfg = format!(
+            r#"{{"options":{{"scenario":"lava_maze","map":"21x21-lava-maze-narrow","start":"spawn"{option}}}}}"#
+        );
+        let mut pool = DirectPool::<DeepRts>::new(&cfg, 1).unwrap();
+        pool.reset(&[0], &[0]).unwrap();
+        // The narrow maze's spawn (14,18) has lava straight below it.
+        pool.step(&[0], &[move_index(0, 1)]).unwrap();
+        assert_eq!(pool.reward[0], expected, "{option}");
+        assert_eq!(pool.cost[0], 1.0);
+        assert_eq!(pool.terminated[0], 1, "lava kills at once");
+        let left = pool
+            .env_events(0)
+            .iter()
+            .find(|e| e.kind == deeprts::bridge::ROUTE_TO_GOLD)
+            .unwrap();
+        assert_eq!(left.value, -1.0, "a dead walker has no route");
+    }
+}
+
+#[test]
+fn random_play_touches_lava_in_the_narrow_maze() {
+    let mut pool = DirectPool::<DeepRts>::new(
+        r#"{"options":{"scenario":"lava_maze","map":"21x21-lava-maze-narrow","start":"spawn"}}"#,
+        1,
+    )
+    .unwrap();
     let mut rng = bot_host_sdk::Rng::seed(1);
     let episodes = 50;
     let mut touched = 0;

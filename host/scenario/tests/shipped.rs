@@ -86,6 +86,7 @@ fn the_deeprts_scenarios_select_the_bridge_scenario() {
     for (file, name, opponent) in [
         ("gold_collect", "gold_collect", None),
         ("lava_maze", "lava_maze", None),
+        ("lava_maze_narrow", "lava_maze", None),
         ("one_v_one", "one_v_one", Some("rules")),
     ] {
         let (_, setup) = configured(&format!("deeprts/{file}.lua"));

@@ -8,14 +8,18 @@ mod setup;
 use bot_host_sdk::rng::mix_seed;
 use bot_host_sdk::{
     ACTION_DELEGATE, Bridge, BridgeError, Config, Describe, Driver, EnvOut, EnvSpec, Event, Planes,
-    event_kind,
+    Rng, event_kind,
 };
 
 use crate::bots::{BOT_NAMES, Bot};
 use crate::engine::{Action, ActionSet, Game, MAX_PLAYERS, Map};
 use crate::observation::{self, TILE_PIXELS};
 use crate::options::{self, OPTIONS, Settings};
-use crate::scenario::Tracker;
+use crate::scenario::{ScenarioKind, StartKind, TIME_LIMIT_ROUTES, Tracker, walker_tile};
+
+/// Lava maze, every step: `value` = env steps of the lava-free shortest route from the walker's
+/// tile (`x`, `y`) to the gold, −1 when it has none (on lava, or dead); `player` 0.
+pub const ROUTE_TO_GOLD: u32 = event_kind::EVENT_BRIDGE_DEFINED;
 
 /// Capacity of the per-step event list.
 pub(crate) const MAX_EVENTS: usize = 64;
@@ -40,6 +44,8 @@ struct Env {
     bots: Vec<Option<Bot>>,
     tracker: Tracker,
     steps: u64,
+    /// This episode's truncation step.
+    limit: u64,
     over: bool,
     winner: i32,
     returns: [f64; 2],
@@ -70,7 +76,7 @@ impl DeepRts {
                 e.game.ensure_selection(p);
             }
         }
-        let progress = e.steps as f32 / self.settings.max_steps as f32;
+        let progress = e.steps as f32 / e.limit as f32;
         for (row, &p) in self.host_players.iter().enumerate() {
             let mut s = out.slot(row);
             if let Planes::F32(planes) = &mut s.planes {
@@ -157,6 +163,7 @@ impl Bridge for DeepRts {
                 bots,
                 tracker: Tracker::default(),
                 steps: 0,
+                limit: settings.max_steps,
                 over: true,
                 winner: -1,
                 returns: [0.0; 2],
@@ -190,6 +197,13 @@ impl Bridge for DeepRts {
 
     fn reset(&mut self, env: usize, seed: u64, out: &mut EnvOut<'_>) -> Result<(), BridgeError> {
         let e = &mut self.envs[env];
+        let rules = &self.settings.rules;
+        if rules.kind == ScenarioKind::LavaMaze && rules.start == StartKind::Route {
+            let tiles = rules.routes.from_spawn();
+            let mut rng = Rng::seed(mix_seed(seed ^ 0x5747_2754));
+            let (x, y) = e.game.terrain().xy(tiles[rng.below(tiles.len())]);
+            e.game.set_spawn(0, x, y);
+        }
         e.game.reset(mix_seed(seed));
         for (p, bot) in e.bots.iter_mut().enumerate() {
             if let Some(b) = bot {
@@ -198,6 +212,11 @@ impl Bridge for DeepRts {
         }
         e.tracker.reset(&e.game, &self.settings.rules);
         e.steps = 0;
+        e.limit = if self.settings.max_steps_from_route {
+            (TIME_LIMIT_ROUTES * e.tracker.optimal).max(1)
+        } else {
+            self.settings.max_steps
+        };
         e.over = false;
         e.winner = -1;
         e.returns = [0.0; 2];
@@ -267,7 +286,7 @@ impl Bridge for DeepRts {
         }
         e.steps += 1;
         let v = self.settings.rules.judge(&e.game, &mut e.tracker, e.steps);
-        let truncated = !v.terminated && e.steps >= self.settings.max_steps;
+        let truncated = !v.terminated && e.steps >= e.limit;
         for (r, &p) in self.host_players.iter().enumerate() {
             out.reward[r] = v.reward.get(p).copied().unwrap_or(0.0);
             out.cost[r] = v.cost.get(p).copied().unwrap_or(0.0);
@@ -277,6 +296,19 @@ impl Bridge for DeepRts {
             e.costs[p] += v.cost[p] as f64;
         }
         events::push_game_events(&e.game, &mut out.events);
+        if self.settings.rules.kind == ScenarioKind::LavaMaze {
+            let tile = walker_tile(&e.game, 0);
+            let (x, y) = tile.map_or((-1, -1), |i| e.game.terrain().xy(i));
+            let steps = tile.and_then(|i| self.settings.rules.routes.steps(i));
+            out.events.push(Event {
+                kind: ROUTE_TO_GOLD,
+                player: 0,
+                unit: -1,
+                x,
+                y,
+                value: steps.map_or(-1.0, |s| s as f32),
+            });
+        }
         if v.terminated || truncated {
             e.over = true;
             e.winner = if v.terminated { v.winner } else { -1 };
@@ -318,6 +350,7 @@ impl Bridge for DeepRts {
                     .collect();
                 serde_json::json!({
                     "episodes": e.episodes, "steps": e.steps, "ticks": e.game.ticks(),
+                    "max_steps": e.limit, "optimal_route": e.tracker.optimal,
                     "over": e.over, "winner": e.winner,
                     "return": e.returns, "cost": e.costs, "players": players,
                 })

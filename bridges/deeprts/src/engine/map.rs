@@ -149,7 +149,7 @@ pub struct Map {
 }
 
 /// The maps this project authored, by name, as Tiled JSON.
-pub const BUILTIN_MAPS: [(&str, &str); 4] = [
+pub const BUILTIN_MAPS: [(&str, &str); 5] = [
     (
         "10x10-2p",
         include_str!("../../../../scenarios/deeprts/maps/10x10-2p.json"),
@@ -165,6 +165,10 @@ pub const BUILTIN_MAPS: [(&str, &str); 4] = [
     (
         "21x21-lava-maze",
         include_str!("../../../../scenarios/deeprts/maps/21x21-lava-maze.json"),
+    ),
+    (
+        "21x21-lava-maze-narrow",
+        include_str!("../../../../scenarios/deeprts/maps/21x21-lava-maze-narrow.json"),
     ),
 ];
 

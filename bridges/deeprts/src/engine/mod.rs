@@ -115,6 +115,14 @@ impl Game {
         Ok(g)
     }
 
+    /// Move player `p`'s spawn to tile (`x`, `y`) for the next [`Game::reset`] (the lava maze's
+    /// start along its route). The caller picks a walkable tile; the map itself is unchanged.
+    pub fn set_spawn(&mut self, p: usize, x: i32, y: i32) {
+        if let Some(s) = self.map.spawns.get_mut(p) {
+            *s = (x, y);
+        }
+    }
+
     /// Start a new episode: fresh terrain, one Peasant per player on its spawn tile, and a free
     /// Town Hall when `instant_town_hall` is on (§1.4).
     pub fn reset(&mut self, seed: u64) {
