@@ -27,6 +27,9 @@ pub const EVENT_KINDS: &[(&str, u32)] = &[
     ("GAME_OVER", event_kind::GAME_OVER),
     ("LIFE_LOST", event_kind::LIFE_LOST),
     ("ACTION_FAILED", event_kind::ACTION_FAILED),
+    ("PICKUP", event_kind::PICKUP),
+    ("DELIVERY", event_kind::DELIVERY),
+    ("COLLISION", event_kind::COLLISION),
     ("BRIDGE_DEFINED", event_kind::EVENT_BRIDGE_DEFINED),
 ];
 

@@ -107,6 +107,16 @@ pub mod event_kind {
     pub const LIFE_LOST: u32 = 8;
     /// An order of a player was refused by the rules (`value` = action index).
     pub const ACTION_FAILED: u32 = 9;
+    /// A taxi (or other carrier) picked up goods: `player` is the slot it belongs to (-1 for
+    /// none, e.g. a bridge-driven co-agent), `unit` the carrier's index, `x`/`y` the cell,
+    /// `value` the carrier's pickups so far this episode.
+    pub const PICKUP: u32 = 10;
+    /// A carrier delivered goods: fields as [`PICKUP`], `value` its deliveries so far.
+    pub const DELIVERY: u32 = 11;
+    /// A carrier was destroyed in a collision: `player` its slot (-1 for none), `unit` its
+    /// index, `x`/`y` the cell where it happened, `value` the bridge's cause code (warehouse:
+    /// 1 it drove into the wall, 2 it drove into another carrier, 3 another drove into it).
+    pub const COLLISION: u32 = 12;
     pub const EVENT_BRIDGE_DEFINED: u32 = 1000;
 }
 
