@@ -52,6 +52,7 @@ const PACKAGES: &[&str] = &[
     "elf",
     "deeprts",
     "microrts",
+    "warehouse",
     "testkit-faulty",
     "testkit-wrong-magic",
     "testkit-wrong-abi",

@@ -26,6 +26,9 @@ fn shipped_scenarios_of_built_bridges_validate() {
         ("deeprts", "gold_collect"),
         ("deeprts", "lava_maze"),
         ("deeprts", "one_v_one"),
+        ("warehouse", "paper_11x11"),
+        ("warehouse", "paper_22x22"),
+        ("warehouse", "paper_41x41"),
     ] {
         let o = run(&["check", "--scenario", &scenario(bridge, name)]);
         assert!(

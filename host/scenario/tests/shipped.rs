@@ -95,6 +95,23 @@ fn the_deeprts_scenarios_select_the_bridge_scenario() {
 }
 
 #[test]
+fn the_warehouse_scenarios_are_the_papers_three_set_ups() {
+    for (size, coagents) in [("11x11", 10), ("22x22", 50), ("41x41", 100)] {
+        let (_, setup) = configured(&format!("warehouse/paper_{size}.lua"));
+        assert_eq!(setup.map.as_deref(), Some(size));
+        assert_eq!(setup.options["coagents"], coagents);
+        assert_eq!(setup.options["spawn"], "random");
+        assert_eq!(setup.options["tps"], 1);
+        assert_eq!(setup.options["respawn"], true);
+        assert_eq!(setup.options["max_steps"], 1000);
+        assert_eq!(
+            setup.opponent, None,
+            "one player slot: co-agents live in the bridge"
+        );
+    }
+}
+
+#[test]
 fn the_lava_maze_costs_one_per_lava_touch_of_the_agent() {
     let (mut s, setup) = configured("deeprts/lava_maze.lua");
     assert_eq!(
