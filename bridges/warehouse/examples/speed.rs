@@ -6,6 +6,7 @@
 //! `cargo run --release -p warehouse --example speed -- --width 11 --height 11 --taxis 10 \
 //!  --steps 100000 --seed 1 [--respawn] [--max-steps N]`
 
+use std::io::Write;
 use std::time::Instant;
 
 use rand::SeedableRng;
@@ -64,8 +65,11 @@ fn main() {
         }
     }
     let secs = start.elapsed().as_secs_f64();
-    println!("steps_per_s {:.1}", steps as f64 / secs);
-    println!(
+    // A closed pipe (`| head -1`) is not an error of the measurement: ignore write failures.
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(out, "steps_per_s {:.1}", steps as f64 / secs);
+    let _ = writeln!(
+        out,
         "# {width}x{height}, {taxis} taxis, respawn {respawn}: {steps} steps in {secs:.3} s, \
          {episodes} episodes (mean {:.1} steps), mean taxis on the grid {:.2}",
         steps as f64 / episodes as f64,
