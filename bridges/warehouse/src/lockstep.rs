@@ -293,3 +293,22 @@ pub fn replay_files<P: AsRef<std::path::Path>>(paths: &[P]) -> Result<Replay, St
     }
     Ok(all)
 }
+
+#[cfg(test)]
+mod tests {
+    /// Protects exact float comparison: trace floats are Python `repr`s (shortest round-trip),
+    /// and must parse to the same double (serde_json's default parser may be 1 ulp off; the
+    /// crate enables `float_roundtrip`).
+    #[test]
+    fn trace_floats_parse_exactly() {
+        for (text, want) in [
+            ("0.2200000000000004", 0.2200000000000004f64),
+            ("0.22000000000000042", 0.22000000000000042),
+            ("0.9999999999999999", 0.9999999999999999),
+            ("0.36363636363636365", 4.0 / 11.0),
+        ] {
+            let got: f64 = serde_json::from_str(text).unwrap();
+            assert_eq!(got.to_bits(), want.to_bits(), "{text}");
+        }
+    }
+}

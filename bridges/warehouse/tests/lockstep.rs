@@ -1,6 +1,7 @@
 //! Lockstep against the Python original: every episode of every trace under `tests/traces/`
-//! (recorded from `cair/deep-warehouse`, plus one written by hand from the spec's rules) replays
-//! with no difference; and the replay does notice a difference when there is one.
+//! (`probe-original.jsonl`, recorded from `cair/deep-warehouse` by `record_probe.py`, and one
+//! written by hand from the spec's rules) replays with no difference; and the replay does
+//! notice a difference when there is one.
 
 use std::path::PathBuf;
 
@@ -24,7 +25,7 @@ fn every_recorded_episode_replays_tick_for_tick() {
     let r = replay_files(&files).unwrap();
     eprintln!("{} over {} file(s)", r.summary(), files.len());
     assert_eq!(r.differences, 0, "{}\n{}", r.summary(), r.first.join("\n"));
-    assert!(r.episodes >= 2 && r.ticks >= 12, "{}", r.summary());
+    assert!(r.episodes >= 17 && r.ticks >= 698, "{}", r.summary());
 }
 
 fn handwritten() -> String {

@@ -117,7 +117,7 @@ mod tests {
     use super::*;
 
     /// Protects bit-compatibility with CPython: these are `random.Random(555).random()` and
-    /// `random.Random(0)`'s first outputs as CPython 3.11 prints them.
+    /// `random.Random(0)` and `random.Random(2**40 + 7)`'s first outputs as CPython 3.11 prints them.
     #[test]
     fn matches_cpython_outputs() {
         let mut r = PyRandom::new(555);
@@ -128,5 +128,8 @@ mod tests {
         );
         let mut z = PyRandom::new(0);
         assert_eq!(z.random(), 0.8444218515250481);
+        // A seed of two 32-bit words.
+        let mut big = PyRandom::new((1 << 40) + 7);
+        assert_eq!(big.random(), 0.6137037779936511);
     }
 }
