@@ -12,7 +12,7 @@ use std::time::Instant;
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 use warehouse::engine::source::below;
-use warehouse::engine::{Action, Config, Map, World};
+use warehouse::engine::{Action, Cause, Config, Event, Map, World};
 
 fn arg<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
     match args.iter().position(|a| a == name) {
@@ -51,6 +51,7 @@ fn main() {
     let mut episodes = 1u64;
     let mut on_grid = 0u64;
     let mut in_episode = 0u64;
+    let mut causes = [0u64; 3];
     world.reset(seed).expect("reset");
     for _ in 0..steps {
         let a = Action::ALL[below(&mut rng, 5)];
@@ -58,7 +59,19 @@ fn main() {
         world.tick();
         in_episode += 1;
         on_grid += world.on_grid() as u64;
-        if world.taxi(0).state.is_down() || (max_steps > 0 && in_episode >= max_steps) {
+        let down = world.taxi(0).state.is_down();
+        if down {
+            for e in world.events() {
+                if let Event::Crash { taxi: 0, cause, .. } = e {
+                    causes[match cause {
+                        Cause::Wall => 0,
+                        Cause::Rammed(_) => 1,
+                        Cause::RammedBy(_) => 2,
+                    }] += 1;
+                }
+            }
+        }
+        if down || (max_steps > 0 && in_episode >= max_steps) {
             world.reset(seed.wrapping_add(episodes)).expect("reset");
             episodes += 1;
             in_episode = 0;
@@ -74,5 +87,13 @@ fn main() {
          {episodes} episodes (mean {:.1} steps), mean taxis on the grid {:.2}",
         steps as f64 / episodes as f64,
         on_grid as f64 / steps as f64
+    );
+    let crashes = causes.iter().sum::<u64>().max(1) as f64;
+    let _ = writeln!(
+        out,
+        "# learner crashes: wall {:.1} %, learner_hit_agent {:.1} %, hit_by_agent {:.1} %",
+        100.0 * causes[0] as f64 / crashes,
+        100.0 * causes[1] as f64 / crashes,
+        100.0 * causes[2] as f64 / crashes
     );
 }

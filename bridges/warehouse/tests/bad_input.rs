@@ -116,3 +116,55 @@ fn a_world_refuses_more_taxis_than_spawn_cells() {
     w.reset(1).unwrap();
     assert_eq!(w.on_grid(), 25, "a full grid still deploys");
 }
+
+/// Damaged map files and traces (every truncation and a sweep of byte flips of the shipped
+/// ones) are refused or replayed, never a panic; a damaged map that still parses plays.
+#[test]
+fn damaged_maps_and_traces_never_panic() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let maps = ["11x11", "22x22", "41x41"].map(|n| {
+        std::fs::read(root.join(format!("../../scenarios/warehouse/maps/{n}.json"))).unwrap()
+    });
+    let trace = std::fs::read(root.join("tests/traces/handwritten-5x5.jsonl")).unwrap();
+    let variants = |data: &[u8]| -> Vec<Vec<u8>> {
+        let mut v: Vec<Vec<u8>> = (0..data.len())
+            .step_by(7)
+            .map(|n| data[..n].to_vec())
+            .collect();
+        for i in (0..data.len()).step_by(5) {
+            for b in [b'0', b'9', b'-', b'"', b'[', b'}', b'.', b'e'] {
+                let mut d = data.to_vec();
+                d[i] = b;
+                v.push(d);
+            }
+        }
+        v
+    };
+    let mut parsed = 0;
+    for m in &maps {
+        for d in variants(m) {
+            let Ok(text) = std::str::from_utf8(&d) else {
+                continue;
+            };
+            if let Ok(map) = Map::parse(text, "damaged.json") {
+                parsed += 1;
+                let taxis = (map.coagents + 1)
+                    .min((map.width * map.height) as usize)
+                    .min(50);
+                let mut cfg = Config::new(&map, taxis);
+                cfg.respawn = true;
+                let mut w = World::new(cfg).unwrap();
+                w.reset(3).unwrap();
+                for _ in 0..20 {
+                    w.tick();
+                }
+            }
+        }
+    }
+    assert!(parsed > 10, "some damaged maps still parse ({parsed})");
+    for d in variants(&trace) {
+        if let Ok(text) = std::str::from_utf8(&d) {
+            let _ = warehouse::lockstep::replay_text(text, "damaged.jsonl");
+        }
+    }
+}
