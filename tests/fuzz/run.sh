@@ -18,7 +18,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 fuzz_dir=tests/fuzz/libfuzzer
 mode=${1:-smoke}
-targets=(microrts_map microrts_protocol deeprts_map elf_map sc2_response checkpoint lua_scenario)
+targets=(microrts_map microrts_protocol deeprts_map elf_map sc2_response checkpoint lua_scenario warehouse_map warehouse_trace)
 
 # No toolchain named for the plain build: the one rust-toolchain.toml gives the main build.
 toolchain=()

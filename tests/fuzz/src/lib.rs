@@ -26,6 +26,8 @@ pub const TARGETS: &[(&str, Target)] = &[
     ("sc2_response", sc2_response),
     ("checkpoint", checkpoint),
     ("lua_scenario", lua_scenario),
+    ("warehouse_map", warehouse_map),
+    ("warehouse_trace", warehouse_trace),
 ];
 
 /// Inputs larger than this are skipped: every loader here reads whole files, and a bigger
@@ -187,10 +189,49 @@ pub fn lua_scenario(data: &[u8]) {
             "microrts" => {
                 DirectPool::<microrts::MicroRts>::new(&config, 1).map(|p| p.spec().clone())
             }
+            "warehouse" => {
+                DirectPool::<warehouse::Warehouse>::new(&config, 1).map(|p| p.spec().clone())
+            }
             other => return Err(format!("no bridge `{other}` in the fuzzer")),
         };
         spec.map_err(|e| e.to_string())
     });
+}
+
+/// A Deep Warehouse map (JSON): what parses plays, the learner's taxi driven by the
+/// `manhattan` bot among the map's co-agents (capped so the grid holds them all).
+pub fn warehouse_map(data: &[u8]) {
+    let Some(json) = text(data) else { return };
+    let Ok(map) = warehouse::engine::Map::parse(json, "fuzz.json") else {
+        return;
+    };
+    let cells = match map.spawn {
+        warehouse::engine::SpawnStrategy::Random => (map.width * map.height) as usize,
+        warehouse::engine::SpawnStrategy::Location => 2 * map.width as usize,
+    };
+    let coagents = map.coagents.min(cells.saturating_sub(1)).min(200);
+    let path = scratch_file("map.json", data);
+    let config = serde_json::json!({
+        "players": ["manhattan"],
+        "auto_reset": true,
+        "options": { "map": path.display().to_string(), "coagents": coagents },
+    })
+    .to_string();
+    let pool = DirectPool::<warehouse::Warehouse>::new(&config, 1);
+    let mut pool = pool.unwrap_or_else(|e| panic!("a map that parses is refused: {e}"));
+    if pool.reset(&[0], &[7]).is_err() {
+        return;
+    }
+    for _ in 0..PLAY_STEPS {
+        pool.step(&[0], &[]).expect("a step of a parsed map");
+    }
+}
+
+/// A lockstep trace (JSON lines): replayed against the engine; any line may be refused, and
+/// differences are reported, never a panic.
+pub fn warehouse_trace(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    let _ = warehouse::lockstep::replay_text(text, "fuzz.jsonl");
 }
 
 /// `data` as UTF-8 text within [`MAX_INPUT`] (every file loader here reads text).
