@@ -27,6 +27,9 @@ fn shipped_scenarios_of_built_bridges_validate() {
         ("deeprts", "lava_maze"),
         ("deeprts", "lava_maze_narrow"),
         ("deeprts", "one_v_one"),
+        ("warehouse", "paper_11x11"),
+        ("warehouse", "paper_22x22"),
+        ("warehouse", "paper_41x41"),
     ] {
         let o = run(&["check", "--scenario", &scenario(bridge, name)]);
         assert!(
