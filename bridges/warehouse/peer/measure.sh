@@ -36,11 +36,11 @@ else
 fi
 
 num() { awk '$1 == "steps_per_s" { print $2 }'; }
-median() { sort -g | awk '{ v[NR] = $1 } END { if (NR == 0) print "nan"; else if (NR % 2) print v[(NR + 1) / 2]; else print (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+median() { sort -g | awk '{ v[NR] = $1 } END { if (NR == 0) print "nan"; else if (NR % 2) printf "%.0f\n", v[(NR + 1) / 2]; else printf "%.0f\n", (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 
-setups=("11 10 ${ORIG_STEPS_11:-20000} ${OURS_STEPS_11:-2000000}"
-        "22 50 ${ORIG_STEPS_22:-3000} ${OURS_STEPS_22:-500000}"
-        "41 100 ${ORIG_STEPS_41:-1000} ${OURS_STEPS_41:-200000}")
+setups=("11 10 ${ORIG_STEPS_11:-20000} ${OURS_STEPS_11:-10000000}"
+        "22 50 ${ORIG_STEPS_22:-3000} ${OURS_STEPS_22:-3000000}"
+        "41 100 ${ORIG_STEPS_41:-1000} ${OURS_STEPS_41:-1000000}")
 rows=()
 for s in "${setups[@]}"; do
     read -r n taxis osteps usteps <<<"$s"
@@ -70,6 +70,11 @@ done
 echo
 echo "Steps/s, medians of $rounds alternating rounds (seed $seed, tps 1, resets included), $(date -u +%F), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg):"
 echo
+if [ "$ours" = 1 ]; then
+    rev=$(git -C "$repo" rev-parse --short HEAD 2>/dev/null || cat "$repo/COPIED_FROM" 2>/dev/null || echo "?")
+    echo "Ours: $repo ($rev), release, single thread. Original: measure.py with $py."
+    echo
+fi
 echo "| grid / taxis | original (Python) | ours (Rust) | ours / original |"
 echo "|---|---|---|---|"
 printf '%s\n' "${rows[@]}"

@@ -73,14 +73,20 @@ class Learner:
     uniform: each action 0..4 with probability 1/5.
     keep:    with probability p press the current heading (once one is set), else uniform.
     seek:    with probability p the Manhattan move towards its own target, else uniform.
+    Any of them can start with --noop-ticks NOOPs (a taxi spawned on its own pickup cell then
+    shows BUG-18: PICKUP and +1 on every one of them).
     """
 
-    def __init__(self, policy, p, seed):
+    def __init__(self, policy, p, seed, noop_ticks=0):
         self.policy = policy
         self.p = p
         self.rng = random.Random(seed)
+        self.noop_left = noop_ticks
 
     def act(self, a):
+        if self.noop_left > 0:
+            self.noop_left -= 1
+            return 4
         if self.policy == "keep" and a.action is not None and self.rng.random() < self.p:
             return int(a.action)
         if self.policy == "seek" and a.task and a.cell is not None and self.rng.random() < self.p:
@@ -110,7 +116,7 @@ def episode(o, args, seed):
     assert sorted(r[0] for r in reset_orders) == list(range(args.taxis)), reset_orders
 
     state1 = o.State1(env)
-    learner = Learner(args.policy, args.keep_prob, seed * 7919 + 13)
+    learner = Learner(args.policy, args.keep_prob, seed * 7919 + 13, args.noop_ticks)
     ticks = []
     for _ in range(args.max_ticks):
         a = learner.act(learner_agent)
@@ -160,6 +166,8 @@ def main():
     ap.add_argument("--seed", type=int, default=1, help="episode e uses seed + e")
     ap.add_argument("--policy", choices=["uniform", "keep", "seek"], default="uniform")
     ap.add_argument("--keep-prob", type=float, default=0.8, help="p of the keep and seek policies")
+    ap.add_argument("--noop-ticks", type=int, default=0, help="the learner presses NOOP first, K ticks")
+    ap.add_argument("--seeds", help="comma-separated episode seeds (instead of --seed and --episodes)")
     ap.add_argument("--tps", type=int, default=1)
     ap.add_argument("--control", choices=["constant", "constant_acceleration"], default="constant")
     ap.add_argument("--spawn", choices=["random", "location"], default="random")
@@ -170,13 +178,21 @@ def main():
         if getattr(args, name) < 1:
             ap.error(f"--{name.replace('_', '-')} must be at least 1")
 
+    if args.seeds:
+        try:
+            seeds = [int(v) for v in args.seeds.split(",")]
+        except ValueError:
+            ap.error(f"--seeds {args.seeds!r} is not a comma-separated list of integers")
+        args.episodes = len(seeds)
+    else:
+        seeds = [args.seed + e for e in range(args.episodes)]
     o = orig.load(args.orig)
     instrument(o)
     out = sys.stdout if args.out == "-" else open(args.out, "w")
     n_ticks = 0
     n_term = 0
-    for e in range(args.episodes):
-        ep = episode(o, args, args.seed + e)
+    for seed in seeds:
+        ep = episode(o, args, seed)
         n_ticks += len(ep["ticks"])
         n_term += 1 if ep["ticks"] and ep["ticks"][-1]["terminal"] else 0
         out.write(json.dumps(ep, separators=(",", ":")) + "\n")

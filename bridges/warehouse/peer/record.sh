@@ -25,6 +25,9 @@ small)
     rec --width 41 --height 41 --taxis 100 --episodes 4 --seed 3000 --policy uniform --out "$out/orig_41x41_100_uniform.jsonl"
     rec --width 11 --height 11 --taxis 10 --episodes 2 --seed 4000 --policy seek --keep-prob 0.9 --tps 10 --out "$out/orig_11x11_10_tps10_seek.jsonl"
     rec --width 11 --height 11 --taxis 10 --episodes 20 --seed 5000 --policy keep --control constant_acceleration --out "$out/orig_11x11_10_accel_keep.jsonl"
+    # Seeds whose learner spawns on its own pickup cell (found in the big 11x11 traces): with
+    # NOOPs first it stays PICKUP and earns +1 each tick (BUG-18).
+    rec --width 11 --height 11 --taxis 10 --seeds 100042,100049,100098,100940,100993 --noop-ticks 4 --max-ticks 60 --policy seek --out "$out/orig_11x11_10_bug18_noop.jsonl"
     ;;
 big)
     out=${2:-/tmp/whpeer/big}

@@ -29,6 +29,9 @@ def summarize(path):
                 states = [a[2] for a in t["agents"]]
                 if states[0] == PICKUP:
                     c["learner_pickup_ticks"] += 1
+                    if prev is not None and prev[0] == PICKUP:
+                        # BUG-18: heading None, so update() returned early and PICKUP stayed.
+                        c["learner_pickup_repeated_bug18"] += 1
                 if states[0] == DELIVERY:
                     c["learner_delivery_ticks"] += 1
                 c["coagent_pickup_ticks"] += sum(1 for s in states[1:] if s == PICKUP)
