@@ -12,6 +12,7 @@
 pub mod bots;
 pub mod bridge;
 pub mod engine;
+pub mod lockstep;
 pub mod observation;
 pub mod options;
 pub mod scenario;

@@ -1,20 +1,26 @@
 //! Random play never panics (the original segfaults on some action sequences) and keeps the
-//! engine's invariants: hit points within 0..=max, resources never negative, food used within
-//! the food limit, unit bookkeeping, tile occupancy and the one-hot kind planes consistent.
+//! engine's invariants: hit points within 0..=max, resources never negative, food counts
+//! never negative, unit bookkeeping, tile occupancy and the one-hot kind planes consistent.
 
 use deeprts::engine::{Action, Game, GameConfig, Map, NONE, TILE_KINDS, UnitKind, UnitState};
 use proptest::prelude::*;
 
 fn check_invariants(g: &Game) -> Result<(), TestCaseError> {
     let t = g.terrain();
-    let limit = g.config().food_limit;
     let mut live_by_player = vec![0usize; g.players().len()];
     let mut occupied = 0;
     for &s in g.live_units() {
         let u = g.unit(s);
-        prop_assert!(u.state != UnitState::Dead, "dead unit {s} still live");
+        // A unit killed this tick stays (Dead, 0 hp) until its own next update removes it.
         prop_assert!(
-            u.hp > 0 && u.hp <= u.hp_max(),
+            (u.state == UnitState::Dead) == (u.hp == 0),
+            "unit {} in state {:?} with {} hp",
+            s,
+            u.state,
+            u.hp
+        );
+        prop_assert!(
+            u.hp >= 0 && u.hp <= u.hp_max(),
             "hp {} of {}",
             u.hp,
             u.hp_max()
@@ -52,13 +58,7 @@ fn check_invariants(g: &Game) -> Result<(), TestCaseError> {
             p.gold >= 0 && p.lumber >= 0 && p.stone >= 0,
             "resources of {i}"
         );
-        if limit > 0 {
-            prop_assert!(
-                p.food_used <= limit,
-                "food {} over limit {limit}",
-                p.food_used
-            );
-        }
+        // Food used can exceed the food once a Farm dies; training then stops.
         prop_assert!(p.food_used >= 0 && p.food >= 0);
         prop_assert_eq!(p.units.len(), live_by_player[i]);
         let by_kind: i32 = UnitKind::ALL.iter().map(|&k| p.count(k)).sum();

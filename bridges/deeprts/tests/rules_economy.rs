@@ -12,12 +12,15 @@ fn harvest_gathers_every_half_tick_modifier_and_delivers_ten_to_the_hall() {
     let (mut g, _, p) = with_hall(true);
     let gold0 = g.player(0).gold;
     assert!(g.do_action(0, Action::Harvest));
+    // The original's timer: one tick to see the gold is next to it, then a unit every
+    // 0.5·tm + 1 = 6 ticks; the full load is noticed after one more wait, delivered the tick
+    // after.
     ticks(&mut g, 1);
-    ticks(&mut g, 5);
-    assert_eq!(g.unit(p).carry[0], 1, "one gold per 5 ticks");
-    ticks(&mut g, 45);
-    assert_eq!(g.unit(p).carry[0], 10, "full after 10 × 5 ticks");
-    ticks(&mut g, 1);
+    ticks(&mut g, 6);
+    assert_eq!(g.unit(p).carry[0], 1, "one gold per 5 + 1 ticks");
+    ticks(&mut g, 54);
+    assert_eq!(g.unit(p).carry[0], 10, "full after 10 × 6 ticks");
+    ticks(&mut g, 8);
     assert_eq!(g.unit(p).carry, [0; 3], "delivered next to the hall");
     assert_eq!(g.player(0).gold, gold0 + 10);
     assert_eq!(g.player(0).stats.gathered[0], 10);
@@ -27,12 +30,12 @@ fn harvest_gathers_every_half_tick_modifier_and_delivers_ten_to_the_hall() {
         UnitState::Harvesting,
         "harvest_forever goes back to work"
     );
-    ticks(&mut g, 52);
+    ticks(&mut g, 69);
     assert_eq!(g.player(0).gold, gold0 + 20);
 
     let (mut g, _, p) = with_hall(false);
     g.do_action(0, Action::Harvest);
-    ticks(&mut g, 52);
+    ticks(&mut g, 69);
     assert_eq!(
         g.unit(p).state,
         UnitState::Idle,
@@ -63,7 +66,7 @@ fn a_full_worker_walks_home_delivers_and_walks_back() {
         Action::MoveDown,
     ] {
         g.do_action(0, a);
-        ticks(&mut g, 10);
+        ticks(&mut g, 11);
     }
     assert_eq!(at(&g, p), (6, 3));
     let gold0 = g.player(0).gold;
@@ -132,14 +135,14 @@ fn buildings_need_a_free_footprint_and_are_paid_at_order_time() {
         "Town Hall footprint hits the wall"
     );
     g.do_action(0, Action::MoveDownRight);
-    ticks(&mut g, 10);
+    ticks(&mut g, 11);
     assert_eq!(at(&g, p), (2, 2));
     assert!(
         !g.is_legal(0, Action::Build0),
         "the spawn tile (1, 1) is not walkable"
     );
     g.do_action(0, Action::MoveRight);
-    ticks(&mut g, 10);
+    ticks(&mut g, 11);
     assert_eq!(at(&g, p), (3, 2));
     let (gold, lumber) = (g.player(0).gold, g.player(0).lumber);
     assert!(g.do_action(0, Action::Build0));
@@ -219,7 +222,7 @@ fn food_limits_training_and_farms_raise_it() {
     assert_eq!(g.player(0).food, 6);
     select(&mut g, 0, hall);
     assert!(g.is_legal(0, Action::Build0));
-    // The food limit caps the supply.
+    // The food limit only switches the check on; it does not cap the supply (`Unit::build`).
     let mut capped = game(&rows, 1, |c| {
         c.instant_town_hall = true;
         c.start_gold = 5000;
@@ -230,8 +233,8 @@ fn food_limits_training_and_farms_raise_it() {
     let hall = first(&capped, 0, UnitKind::TownHall);
     select(&mut capped, 0, hall);
     assert!(
-        !capped.is_legal(0, Action::Build0),
-        "limit 1 is used by the first peasant"
+        capped.is_legal(0, Action::Build0),
+        "food 2 (start 1, hall 1) has room for a second peasant under limit 1"
     );
     // Food limit 0 switches the check off.
     let mut free = game(&rows, 1, |c| {
@@ -263,7 +266,7 @@ fn the_score_follows_the_formula() {
 }
 
 #[test]
-fn training_spawns_next_to_the_building_and_the_unit_is_selected() {
+fn training_spawns_next_to_the_building_and_the_selection_stays() {
     let mut g = game(&OPEN, 1, |c| {
         c.instant_town_hall = true;
         c.instant_building = false;
@@ -276,7 +279,11 @@ fn training_spawns_next_to_the_building_and_the_unit_is_selected() {
     assert!(g.do_action(0, Action::Build0));
     assert_eq!(g.player(0).gold, gold - 400);
     let new = *g.player(0).units.last().unwrap();
-    assert_eq!(g.player(0).selected, new);
+    assert_eq!(
+        g.player(0).selected,
+        hall,
+        "the original selects no new unit"
+    );
     assert_eq!(g.unit(new).state, UnitState::Spawning);
     assert_eq!(g.unit(hall).state, UnitState::Building);
     ticks(&mut g, 449);

@@ -232,15 +232,21 @@ impl Game {
         match action {
             Action::NoAction => return Plan::Wait,
             Action::NextUnit | Action::PreviousUnit => {
+                // `Player::nextUnit` / `previousUnit`: no selection counts as the first unit.
                 let n = pl.units.len();
-                let cur = pl.units.iter().position(|&s| s == pl.selected);
-                let i = match (cur, action) {
-                    (None, Action::NextUnit) => 0,
-                    (None, _) => n - 1,
-                    (Some(i), Action::NextUnit) if i + 1 == n => 0,
-                    (Some(i), Action::NextUnit) => i + 1,
-                    (Some(0), _) => n - 1,
-                    (Some(i), _) => i - 1,
+                let cur = if pl.selected == NONE {
+                    Some(0)
+                } else {
+                    pl.units.iter().position(|&s| s == pl.selected)
+                };
+                let Some(cur) = cur else {
+                    return Plan::Nothing;
+                };
+                let i = match action {
+                    Action::NextUnit => (cur + 1) % n,
+                    _ if cur > 0 => cur - 1,
+                    _ if self.config.compat_previous_unit_wrap => (u64::MAX % n as u64) as usize,
+                    _ => n - 1,
                 };
                 let s = pl.units[i];
                 return if s == pl.selected {
@@ -256,7 +262,10 @@ impl Game {
             return Plan::Nothing;
         }
         let u = &self.units[sel as usize];
-        if !u.placed {
+        if !u.placed
+            || (u.state == super::units::UnitState::Dead
+                && !self.config.compat_dead_units_take_orders)
+        {
             return Plan::Nothing;
         }
         let (ux, uy) = (u.x as i32, u.y as i32);
@@ -327,7 +336,8 @@ impl Game {
                 true
             }
             Plan::Step { unit, tile } => {
-                self.order_step(unit, tile);
+                self.new_order(unit);
+                self.order_walk(unit, tile);
                 true
             }
             Plan::Attack { unit, target } => self.order_attack(unit, target),

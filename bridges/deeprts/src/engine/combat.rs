@@ -4,22 +4,28 @@
 
 use super::Game;
 use super::events::GameEvent;
-use super::units::{Goal, NONE, UnitState};
+use super::units::{NONE, UnitState};
 
 impl Game {
-    /// Order `slot` to attack the unit `target`. False if it cannot attack or is not on the map.
+    /// Order `slot` to attack the unit `target` (the original's `Unit::attack`). False if it
+    /// cannot attack or is not on the map.
     pub(crate) fn order_attack(&mut self, slot: u16, target: u16) -> bool {
         let u = &self.units[slot as usize];
         if !u.placed || !u.stats().can_attack || target == NONE {
             return false;
         }
-        self.go_idle(slot);
-        let u = &mut self.units[slot as usize];
-        u.combat_target = target;
-        u.state = UnitState::Combat;
+        self.new_order(slot);
+        self.attack(slot, target);
         true
     }
 
+    fn attack(&mut self, slot: u16, target: u16) {
+        self.units[slot as usize].combat_target = target;
+        self.enter(slot, UnitState::Combat);
+    }
+
+    /// `state/Combat.cpp`: every `tickModifier` ticks, chase a target out of range (walk the
+    /// missing steps toward it, then look again) or hit it; an idle victim strikes back.
     pub(crate) fn update_combat(&mut self, slot: u16) {
         let interval = self.config.combat_interval();
         let u = &mut self.units[slot as usize];
@@ -36,29 +42,22 @@ impl Game {
         let distance = u.distance_to_unit(target);
         let range = u.stats().range;
         if distance > range {
-            // Walk only the missing distance, then look again (the target may move).
-            let (cx, cy) = target.centre();
-            let goal = Goal::Near {
-                cx: cx as i16,
-                cy: cy as i16,
-                sub: (target.size() / 2) as i16,
-                range: range as i16,
-            };
-            let steps = (distance - range) as u16;
-            if !self.start_walk(slot, goal, Some(UnitState::Combat), steps) {
-                self.stop_combat(slot);
-            }
+            let goal = self.terrain.idx(target.x as i32, target.y as i32);
+            self.units[slot as usize].steps_left = (distance - range) as u16;
+            self.order_walk(slot, goal);
+            self.enqueue(slot, UnitState::Combat);
             return;
         }
         let dmg = self.roll_damage(slot, t);
+        self.apply_damage(t, dmg, Some(slot));
         self.units[slot as usize].combat_timer = 0;
-        if self.apply_damage(t, dmg, Some(slot)) {
+        let victim = &self.units[t as usize];
+        if matches!(victim.state, UnitState::Dead | UnitState::Despawned) {
             self.stop_combat(slot);
             return;
         }
-        let victim = &self.units[t as usize];
-        if victim.state == UnitState::Idle && victim.stats().can_attack {
-            self.order_attack(t, slot);
+        if victim.state == UnitState::Idle && victim.stats().can_attack && victim.placed {
+            self.attack(t, slot);
         }
     }
 
@@ -67,7 +66,7 @@ impl Game {
         let u = &mut self.units[slot as usize];
         u.combat_target = NONE;
         u.combat_timer = interval;
-        self.go_idle(slot);
+        self.pop_state(slot);
     }
 
     /// HEAD damage (§1.2): `base = dmgMin + U(dmgMin, dmgMax)`, `x = max(0, base − 0.12·armor
@@ -75,14 +74,24 @@ impl Game {
     fn roll_damage(&mut self, slot: u16, target: u16) -> i32 {
         let s = self.units[slot as usize].stats();
         let armor = self.units[target as usize].stats().armor;
-        let base = s.damage_min + self.rng.int_inclusive(s.damage_min, s.damage_max);
+        let roll = match &mut self.peer_rolls {
+            Some(r) => r.int_inclusive(s.damage_min, s.damage_max),
+            None => self.rng.int_inclusive(s.damage_min, s.damage_max),
+        };
+        let base = s.damage_min + roll;
         let x = (base as f64 - 0.12 * armor as f64 + s.pierce as f64).max(0.0);
         let half = 0.5 * x;
-        (half + half + self.rng.unit() * (x - half)).floor() as i32
+        let u = match &mut self.peer_rolls {
+            Some(r) => r.unit(),
+            None => self.rng.unit(),
+        };
+        // Summed as the original does: mini + (mini + u·(x − mini)).
+        (half + (half + u * (x - half))).floor() as i32
     }
 
     /// Take `dmg` hit points from `victim` (an attack when `attacker` is set, lava otherwise).
-    /// Returns whether the victim died.
+    /// At 0 hp it turns Dead: it stays on its tile until its own next update removes it, as in
+    /// the original. Returns whether it is dead.
     pub(crate) fn apply_damage(&mut self, victim: u16, dmg: i32, attacker: Option<u16>) -> bool {
         let v = &mut self.units[victim as usize];
         v.hp = (v.hp - dmg).max(0);
@@ -102,9 +111,48 @@ impl Game {
         }
         self.players[owner].stats.hp_lost += dmg as i64;
         if hp == 0 {
-            self.kill(victim);
+            self.enter(victim, UnitState::Dead);
             return true;
         }
         false
+    }
+}
+
+/// The damage rolls of the lockstep peer (`bridges/deeprts/peer/`): the original draws them
+/// from an unseeded generator, so the peer's stub of it draws from this SplitMix64 stream, and
+/// a game told to [`Game::use_peer_rolls`] draws the same numbers the same way.
+#[derive(Debug, Clone)]
+pub struct PeerRolls(u64);
+
+impl PeerRolls {
+    pub fn new(seed: u64) -> PeerRolls {
+        PeerRolls(seed)
+    }
+
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// `lo + next() % (hi − lo + 1)`.
+    fn int_inclusive(&mut self, lo: i32, hi: i32) -> i32 {
+        let n = (hi - lo + 1).max(1) as u64;
+        lo + (self.next_u64() % n) as i32
+    }
+
+    /// `(next() >> 11) · 2⁻⁵³`.
+    fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / 9_007_199_254_740_992.0)
+    }
+}
+
+impl Game {
+    /// Draw combat damage from the lockstep peer's stream from now on (`None`: the game's own
+    /// seeded generator again). For comparing with the original only; a reset keeps it.
+    pub fn use_peer_rolls(&mut self, seed: Option<u64>) {
+        self.peer_rolls = seed.map(PeerRolls::new);
     }
 }

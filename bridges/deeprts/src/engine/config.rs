@@ -33,6 +33,41 @@ pub struct GameConfig {
     pub terminal_signal: bool,
     /// Compatibility: the original's swapped MoveUpRight / MoveDownLeft (§1.3).
     pub compat_swapped_diagonals: bool,
+    /// The unit a build or training order creates becomes its player's selection. The original
+    /// never does this (only its start Peasant is selected); the `seed13` action set, which has
+    /// no selection actions, may want it.
+    pub select_created_units: bool,
+    /// Compatibility: PreviousUnit from the first unit (or from no selection) takes unit
+    /// `(2^64 − 1) mod n` — the original's `-1 % size()` in unsigned arithmetic — instead of
+    /// the last.
+    pub compat_previous_unit_wrap: bool,
+    /// Compatibility: a unit killed this tick, still on its tile until its next update, takes
+    /// orders; an order replaces its Dead state and it stays in the game with 0 hp.
+    pub compat_dead_units_take_orders: bool,
+    /// Compatibility: the game ends only when exactly one player is defeated (two defeated at
+    /// once never end it).
+    pub compat_terminal_exactly_one: bool,
+    /// Compatibility: a worker gathers from its remembered tile without checking that it is
+    /// still a resource or still next to it (after a blocked walk it gathers from afar; a tile
+    /// another worker depleted still yields its old resource).
+    pub compat_harvest_unchecked: bool,
+    /// Compatibility: a Peasant inside the structure it builds frees its food until it comes
+    /// out, so training can take the player past its food.
+    pub compat_builder_frees_food: bool,
+    /// Compatibility: a structure supplies its food from the moment it is ordered, not when it
+    /// is complete.
+    pub compat_food_at_order: bool,
+    /// Compatibility: a new order keeps the states the unit had queued behind a walk (a move
+    /// ordered during a harvest walk resumes the harvest when it ends).
+    pub compat_orders_keep_queue: bool,
+    /// Compatibility: a walk keeps the steps a combat chase had left, so a later walk can stop
+    /// after that many steps.
+    pub compat_stale_walk_steps: bool,
+    /// Compatibility: every tile without resources starts in its "depleted" form, as the
+    /// original's `Tile` constructor and `Tile::reset` put it (`resources <= 0` →
+    /// `setDepleted`): Spawn becomes Grass (walkable), Water becomes Desert (walkable, fast),
+    /// Desert becomes Grass.
+    pub compat_zero_resource_tiles_deplete: bool,
 }
 
 impl GameConfig {
@@ -57,7 +92,33 @@ impl GameConfig {
             tile_damage_modifier: 1.0,
             terminal_signal: true,
             compat_swapped_diagonals: false,
+            select_created_units: false,
+            compat_previous_unit_wrap: false,
+            compat_dead_units_take_orders: false,
+            compat_terminal_exactly_one: false,
+            compat_harvest_unchecked: false,
+            compat_builder_frees_food: false,
+            compat_food_at_order: false,
+            compat_orders_keep_queue: false,
+            compat_stale_walk_steps: false,
+            compat_zero_resource_tiles_deplete: false,
         }
+    }
+
+    /// This config with every `compat_*` switch on: the original's behaviour, bugs included
+    /// (what the lockstep comparison with the original runs).
+    pub fn with_original_bugs(mut self) -> GameConfig {
+        self.compat_swapped_diagonals = true;
+        self.compat_previous_unit_wrap = true;
+        self.compat_dead_units_take_orders = true;
+        self.compat_terminal_exactly_one = true;
+        self.compat_harvest_unchecked = true;
+        self.compat_builder_frees_food = true;
+        self.compat_food_at_order = true;
+        self.compat_orders_keep_queue = true;
+        self.compat_stale_walk_steps = true;
+        self.compat_zero_resource_tiles_deplete = true;
+        self
     }
 
     /// Ticks per harvested resource unit: `0.5 × tickModifier`, at least 1.

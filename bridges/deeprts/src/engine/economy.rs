@@ -3,15 +3,12 @@
 
 use super::Game;
 use super::events::GameEvent;
-use super::units::{CARRY_CAPACITY, Goal, NONE, UnitKind, UnitState};
+use super::units::{CARRY_CAPACITY, NONE, UnitKind, UnitState};
 
 /// Harvest phases: walk to the resource, gather, carry home.
 const GO: u8 = 0;
 const GATHER: u8 = 1;
 const RETURN: u8 = 2;
-
-/// Failed walks in a row before a worker gives up and idles (a blocked route).
-const MAX_RETRIES: u8 = 3;
 
 impl Game {
     /// What `build(idx)` of `slot` would create and where its top-left goes, if every
@@ -27,7 +24,8 @@ impl Game {
         let s = kind.stats();
         let p = &self.players[u.owner as usize];
         let limit = self.config.food_limit;
-        if limit > 0 && p.food_used + s.food_use > p.food_cap(limit) {
+        // The limit only switches the check on; the food itself is not capped (`Unit::build`).
+        if limit > 0 && p.food_used + s.food_use > p.food {
             return None;
         }
         if !ignore_cost && !p.can_afford(kind) {
@@ -58,8 +56,10 @@ impl Game {
         Some((kind, self.terrain.idx(x0, y0)))
     }
 
-    /// Build or train entry `idx` of the unit's build list. The cost is paid at order time, the
-    /// food is reserved at order time, and the new unit becomes its player's selection.
+    /// Build or train entry `idx` of the unit's build list (`Unit::build`). The cost is paid
+    /// and the food of a trained unit reserved at order time. A Peasant building a structure
+    /// goes inside it (its selection is cleared); a structure's new unit waits for its time and
+    /// appears on the first free tile found from the structure's centre at order time.
     pub(crate) fn build(&mut self, slot: u16, idx: usize, ignore_cost: bool) -> bool {
         let Some((kind, tile)) = self.can_build(slot, idx, ignore_cost) else {
             return false;
@@ -72,49 +72,54 @@ impl Game {
         let duration = self.config.build_time(s.build_ticks);
         let anchor;
         if s.mobile {
-            // A structure trains a unit: it appears on the first free tile near the centre.
             let (cx, cy) = self.units[slot as usize].centre();
-            let spawn = self.terrain.first_walkable_near(cx, cy).unwrap_or(NONE);
             anchor = self.terrain.idx(cx, cy);
+            let spawn = self.bfs_walkable(anchor).unwrap_or(NONE);
             let n = &mut self.units[new as usize];
             n.state = UnitState::Spawning;
             n.spawn_duration = duration;
             n.spawn_tile = spawn;
             n.built_by = slot;
+            self.players[owner].food_used += s.food_use;
         } else {
-            // A worker builds a structure: it goes inside until the building is complete. It
-            // keeps its food meanwhile (the original frees and re-adds it, which lets training
-            // overshoot the food cap).
             let u = &self.units[slot as usize];
             anchor = self.terrain.idx(u.x as i32, u.y as i32);
-            self.go_idle(slot);
+            let food_use = u.stats().food_use;
+            self.end_state_for_despawn(slot);
             self.unplace(slot);
             for p in &mut self.players {
                 if p.selected == slot {
                     p.selected = NONE;
                 }
             }
+            if self.config.compat_builder_frees_food {
+                self.players[owner].food_used -= food_use;
+            }
             self.place(new, tile);
             let n = &mut self.units[new as usize];
             n.state = UnitState::Spawning;
             n.spawn_duration = duration;
+            n.spawn_tile = tile;
+            if self.config.compat_food_at_order {
+                n.supplying = true;
+                self.players[owner].food += s.food_supply;
+            }
         }
         let b = &mut self.units[slot as usize];
         b.state = UnitState::Building;
         b.build_entity = new;
-        b.build_timer = 0;
         b.build_duration = duration;
         b.build_anchor = anchor;
         let p = &mut self.players[owner];
-        p.food_used += s.food_use;
         if !ignore_cost {
             p.gold -= s.gold;
             p.lumber -= s.lumber;
             p.stone -= s.stone;
         }
         p.stats.units_created += 1;
-        p.selected = new;
-        self.defeat_check = true;
+        if self.config.select_created_units {
+            p.selected = new;
+        }
         let (x, y) = self.terrain.xy(if tile == NONE { anchor } else { tile });
         self.events.push(GameEvent::UnitCreated {
             player: owner as u8,
@@ -125,44 +130,60 @@ impl Game {
         true
     }
 
-    /// The builder's side of a construction or a training order.
+    /// The builder despawns (the original's `despawn`, whose state change ends the Idle state:
+    /// nothing to end).
+    fn end_state_for_despawn(&mut self, slot: u16) {
+        self.units[slot as usize].state = UnitState::Despawned;
+    }
+
+    /// The builder's side of a construction or a training order (`state/Building.cpp`): once
+    /// the new unit's time is up, a Peasant comes out on the first free tile found from the
+    /// structure's top-left corner.
     pub(crate) fn update_building(&mut self, slot: u16) {
         let u = &mut self.units[slot as usize];
         u.build_timer += 1;
         let entity = u.build_entity;
-        if entity != NONE && u.build_timer < u.build_duration {
+        if u.build_timer < u.build_duration {
             return;
         }
-        if !u.placed && u.stats().mobile {
-            // A worker comes out next to its building (or where it stood, if that is gone).
-            let (ax, ay) = if entity != NONE {
-                self.units[entity as usize].centre()
+        let (placed, mobile, anchor) = (u.placed, u.stats().mobile, u.build_anchor);
+        if !placed && mobile {
+            let from = if entity != NONE && self.units[entity as usize].placed {
+                let e = &self.units[entity as usize];
+                self.terrain.idx(e.x as i32, e.y as i32)
             } else {
-                self.terrain.xy(u.build_anchor)
+                anchor
             };
-            let Some(tile) = self.terrain.first_walkable_near(ax, ay) else {
+            let Some(tile) = self.bfs_walkable(from) else {
                 return;
             };
             self.place(slot, tile);
+            if self.config.compat_builder_frees_food {
+                let u = &self.units[slot as usize];
+                let (owner, food) = (u.owner as usize, u.stats().food_use);
+                self.players[owner].food_used += food;
+            }
         }
-        let u = &mut self.units[slot as usize];
-        u.build_entity = NONE;
-        u.build_timer = 0;
-        self.go_idle(slot);
+        self.pop_state(slot);
     }
 
-    /// A building under construction, or a trained unit waiting to appear.
+    /// A structure under construction or a unit in training (`state/Spawning.cpp`): after
+    /// its time, and one tick more, it is complete; a trained unit whose tile was taken
+    /// meanwhile appears on the first free tile from its trainer's centre.
     pub(crate) fn update_spawning(&mut self, slot: u16) {
         let u = &mut self.units[slot as usize];
-        u.spawn_timer += 1;
         if u.spawn_timer < u.spawn_duration {
+            u.spawn_timer += 1;
             return;
         }
         if u.placed {
+            let supplied = u.supplying;
             u.supplying = true;
-            u.state = UnitState::Idle;
             let (owner, kind, x, y) = (u.owner, u.kind, u.x, u.y);
-            self.players[owner as usize].food += kind.stats().food_supply;
+            self.pop_state(slot);
+            if !supplied {
+                self.players[owner as usize].food += kind.stats().food_supply;
+            }
             self.events.push(GameEvent::BuildingDone {
                 player: owner,
                 kind,
@@ -172,42 +193,43 @@ impl Game {
             return;
         }
         let (mut tile, built_by) = (u.spawn_tile, u.built_by);
-        if tile == NONE || !self.terrain.walkable(tile) {
-            let (nx, ny) = if built_by != NONE {
-                self.units[built_by as usize].centre()
+        if tile == NONE || self.terrain.occupant[tile as usize] != NONE {
+            let from = if built_by != NONE && self.units[built_by as usize].placed {
+                let (cx, cy) = self.units[built_by as usize].centre();
+                self.terrain.idx(cx, cy)
             } else if tile != NONE {
-                self.terrain.xy(tile)
+                tile
             } else {
                 return;
             };
-            match self.terrain.first_walkable_near(nx, ny) {
-                Some(t) => tile = t,
+            match self.bfs_walkable(from) {
+                Some(t) => {
+                    tile = t;
+                    self.units[slot as usize].spawn_tile = t;
+                }
                 None => return,
             }
         }
+        self.pop_state(slot);
         self.place(slot, tile);
-        self.units[slot as usize].state = UnitState::Idle;
     }
 
-    /// Order `slot` to harvest the resource tile `tile`.
+    /// Order `slot` to harvest the resource tile `tile` (`Unit::harvest`).
     pub(crate) fn order_harvest(&mut self, slot: u16, tile: u16) -> bool {
         let u = &self.units[slot as usize];
         if !u.placed || !u.stats().can_harvest || !self.terrain.harvestable(tile) {
             return false;
         }
-        self.go_idle(slot);
-        let u = &mut self.units[slot as usize];
-        u.state = UnitState::Harvesting;
-        u.harvest_target = tile;
-        u.harvest_phase = GO;
-        u.harvest_timer = 0;
-        u.retries = 0;
+        self.new_order(slot);
+        self.units[slot as usize].harvest_target = tile;
+        self.enter(slot, UnitState::Harvesting);
         true
     }
 
-    /// §1.2 Harvest: walk next to the resource, gather `yield` every `0.5·tm` ticks, carry 10
-    /// home to the nearest own Town Hall, and repeat if `harvest_forever`. A depleted tile turns
-    /// into grass and the worker moves on to the nearest harvestable tile.
+    /// §1.2 Harvest, as `state/Harvesting.cpp` runs it: walk next to the resource; wait
+    /// `0.5·tm` ticks and one more per gathered unit; with 10 carried walk to the nearest own
+    /// Town Hall and deliver; go on if `harvest_forever`. A depleted tile turns into grass and
+    /// the worker moves on to the first harvestable tile found from it.
     pub(crate) fn update_harvesting(&mut self, slot: u16) {
         match self.units[slot as usize].harvest_phase {
             GO => self.harvest_go(slot),
@@ -216,72 +238,72 @@ impl Game {
         }
     }
 
-    fn adjacent_to(&self, slot: u16, tile: u16) -> bool {
+    /// `int(hypot)` from the unit's tile to `tile`.
+    fn tile_distance(&self, slot: u16, tile: u16) -> i32 {
         let u = &self.units[slot as usize];
         let (tx, ty) = self.terrain.xy(tile);
-        let (dx, dy) = (tx - u.x as i32, ty - u.y as i32);
-        dx.abs() <= 1 && dy.abs() <= 1 && (dx, dy) != (0, 0)
+        super::units::distance_to(u.x as i32, u.y as i32, tx, ty)
     }
 
     fn harvest_go(&mut self, slot: u16) {
         let mut target = self.units[slot as usize].harvest_target;
-        if !self.terrain.harvestable(target) {
-            let (x, y) = self.terrain.xy(target);
-            match self.terrain.first_harvestable_near(x, y) {
+        if !self.config.compat_harvest_unchecked && !self.terrain.harvestable(target) {
+            match self.bfs_harvestable(target) {
                 Some(t) => target = t,
-                None => return self.go_idle(slot),
+                None => return self.enter(slot, UnitState::Idle),
             }
             self.units[slot as usize].harvest_target = target;
         }
-        if self.adjacent_to(slot, target) {
-            let u = &mut self.units[slot as usize];
-            u.harvest_phase = GATHER;
-            u.retries = 0;
-            return;
+        if self.tile_distance(slot, target) > 1 {
+            let Some(walk_to) = self.bfs_walkable(target) else {
+                return self.enter(slot, UnitState::Idle);
+            };
+            let (wx, wy) = self.terrain.xy(walk_to);
+            let (tx, ty) = self.terrain.xy(target);
+            if super::units::distance_to(wx, wy, tx, ty) > 1 {
+                match self.bfs_harvestable(walk_to) {
+                    Some(t) => self.units[slot as usize].harvest_target = t,
+                    None => return self.enter(slot, UnitState::Idle),
+                }
+            }
+            if !self.config.compat_stale_walk_steps {
+                self.units[slot as usize].steps_left = 0;
+            }
+            self.order_walk(slot, walk_to);
+            self.enqueue(slot, UnitState::Harvesting);
         }
-        if self.units[slot as usize].retries >= MAX_RETRIES {
-            return self.go_idle(slot);
-        }
-        self.units[slot as usize].retries += 1;
-        let (x, y) = self.terrain.xy(target);
-        let goal = Goal::Near {
-            cx: x as i16,
-            cy: y as i16,
-            sub: 0,
-            range: 1,
-        };
-        if !self.start_walk(slot, goal, Some(UnitState::Harvesting), 0) {
-            self.go_idle(slot);
-        }
+        self.units[slot as usize].harvest_phase = GATHER;
     }
 
     fn harvest_gather(&mut self, slot: u16) {
         let interval = self.config.harvest_interval();
         let u = &mut self.units[slot as usize];
-        u.harvest_timer += 1;
         if u.harvest_timer < interval {
+            u.harvest_timer += 1;
             return;
         }
-        // The target is checked when the interval is up: it may have been depleted by another
-        // worker meanwhile (the worker then moves on), and this worker may not have moved.
+        if u.carried() >= CARRY_CAPACITY {
+            u.harvest_phase = RETURN;
+            return;
+        }
         let target = u.harvest_target;
-        if !self.terrain.harvestable(target) || !self.adjacent_to(slot, target) {
+        if !self.config.compat_harvest_unchecked
+            && (!self.terrain.harvestable(target) || self.tile_distance(slot, target) > 1)
+        {
+            // Depleted by another worker, or a blocked walk left this one away from it.
             let u = &mut self.units[slot as usize];
             u.harvest_phase = GO;
             u.harvest_timer = 0;
             return;
         }
+        let r = self.terrain.yields[target as usize] as usize;
+        let amount = self.config.yield_modifier;
         let u = &mut self.units[slot as usize];
-        u.harvest_timer = 0;
-        let kind = self.terrain.kind[target as usize];
-        let r = kind.resource().unwrap_or(0);
-        let left = self.terrain.resources[target as usize] as i32;
-        let amount = self.config.yield_modifier.min(left);
         u.carry[r] += amount;
-        let full = u.carried() >= CARRY_CAPACITY;
         let (owner, ux, uy) = (u.owner, u.x, u.y);
-        self.terrain.resources[target as usize] = (left - amount) as u16;
-        self.players[owner as usize].stats.gathered[r] += amount as i64;
+        let left = self.terrain.resources[target as usize] as i32 - 1;
+        self.terrain.resources[target as usize] = left.max(0) as u16;
+        self.players[owner as usize].stats.gathered[r] += 1;
         self.events.push(GameEvent::ResourceGathered {
             player: owner,
             resource: r as u8,
@@ -289,64 +311,52 @@ impl Game {
             y: uy,
             amount,
         });
-        let depleted = left - amount <= 0;
-        if depleted {
+        if left <= 0 {
             self.terrain
                 .set_kind(target as usize, super::map::TileKind::Grass);
-            // Move on to the nearest harvestable tile now (the GO phase finds it).
-            self.units[slot as usize].harvest_phase = GO;
+            match self.bfs_harvestable(target) {
+                Some(t) => self.units[slot as usize].harvest_target = t,
+                None => return self.enter(slot, UnitState::Idle),
+            }
         }
-        if full {
-            let u = &mut self.units[slot as usize];
-            u.harvest_phase = RETURN;
-            u.retries = 0;
-        }
+        self.units[slot as usize].harvest_timer = 0;
     }
 
     fn harvest_return(&mut self, slot: u16) {
         let Some(hall) = self.nearest_town_hall(slot) else {
-            return self.go_idle(slot);
+            return self.pop_state(slot);
         };
         let (u, h) = (&self.units[slot as usize], &self.units[hall as usize]);
-        if u.distance_to_unit(h) <= 1 {
-            let (owner, carry) = (u.owner as usize, u.carry);
-            let p = &mut self.players[owner];
-            p.gold += carry[0];
-            p.lumber += carry[1];
-            p.stone += carry[2];
-            let u = &mut self.units[slot as usize];
-            u.carry = [0; 3];
-            if self.config.harvest_forever {
-                u.harvest_phase = GO;
-                u.retries = 0;
-            } else {
-                self.go_idle(slot);
+        if u.distance_to_unit(h) > 1 {
+            let goal = self.terrain.idx(h.x as i32, h.y as i32);
+            if !self.config.compat_stale_walk_steps {
+                self.units[slot as usize].steps_left = 0;
             }
+            self.order_walk(slot, goal);
+            self.enqueue(slot, UnitState::Harvesting);
             return;
         }
-        if u.retries >= MAX_RETRIES {
-            return self.go_idle(slot);
-        }
-        let (cx, cy) = h.centre();
-        let goal = Goal::Near {
-            cx: cx as i16,
-            cy: cy as i16,
-            sub: (h.size() / 2) as i16,
-            range: 1,
-        };
-        self.units[slot as usize].retries += 1;
-        if !self.start_walk(slot, goal, Some(UnitState::Harvesting), 0) {
-            self.go_idle(slot);
+        let (owner, carry) = (u.owner as usize, u.carry);
+        let p = &mut self.players[owner];
+        p.gold += carry[0];
+        p.lumber += carry[1];
+        p.stone += carry[2];
+        self.units[slot as usize].carry = [0; 3];
+        if self.config.harvest_forever {
+            self.enter(slot, UnitState::Harvesting);
+        } else {
+            self.pop_state(slot);
         }
     }
 
-    /// The closest complete own Town Hall (by distance to its top-left tile, as the original).
+    /// The closest own Town Hall on the map, under construction included (by distance to its
+    /// top-left tile; the first in creation order on a tie, as the original).
     fn nearest_town_hall(&self, slot: u16) -> Option<u16> {
         let u = &self.units[slot as usize];
         let mut best: Option<(i32, u16)> = None;
         for &s in &self.players[u.owner as usize].units {
             let h = &self.units[s as usize];
-            if h.kind != UnitKind::TownHall || !h.placed || h.state == UnitState::Spawning {
+            if h.kind != UnitKind::TownHall || !h.placed {
                 continue;
             }
             let d = super::units::distance_to(u.x as i32, u.y as i32, h.x as i32, h.y as i32);

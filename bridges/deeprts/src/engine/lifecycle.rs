@@ -76,7 +76,8 @@ impl Game {
         }
     }
 
-    /// Remove a unit from the game and every reference to it (§1.2 death).
+    /// Remove a unit from the game and every reference to it (§1.2 death; the original's
+    /// `Dead::update`, the update after the one that killed it), then evaluate its player.
     pub(crate) fn kill(&mut self, slot: u16) {
         let u = &self.units[slot as usize];
         let (owner, kind, x, y, supplying) = (u.owner as usize, u.kind, u.x, u.y, u.supplying);
@@ -119,7 +120,7 @@ impl Game {
         }
         self.units[slot as usize].state = UnitState::Dead;
         self.free.push(slot);
-        self.defeat_check = true;
+        self.evaluate_after_death(owner);
     }
 
     /// Select the player's first unit if nothing is selected (used by the `seed13` action set,

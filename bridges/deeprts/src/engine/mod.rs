@@ -6,7 +6,7 @@
 //! actions and resets never allocate.
 
 pub mod actions;
-mod combat;
+pub mod combat;
 pub mod config;
 mod economy;
 pub mod events;
@@ -50,6 +50,8 @@ pub struct Game {
     pub(crate) free: Vec<u16>,
     pub(crate) players: Vec<Player>,
     pub(crate) rng: Rng,
+    /// Damage rolls of the lockstep peer instead of `rng` (`Game::use_peer_rolls`).
+    pub(crate) peer_rolls: Option<combat::PeerRolls>,
     pub(crate) path: PathFinder,
     pub(crate) events: EventLog,
     /// Build lists per unit kind, compacted by the unit toggles (§1.1).
@@ -96,6 +98,7 @@ impl Game {
             free: Vec::with_capacity(max_units),
             players: (0..players).map(|_| Player::new(max_units)).collect(),
             rng: Rng::seed(seed),
+            peer_rolls: None,
             path: PathFinder::new(tiles),
             events: EventLog::with_capacity(EVENT_CAPACITY),
             lava_damage: if map.tiles.contains(&TileKind::Lava) {
@@ -120,6 +123,16 @@ impl Game {
     pub fn reset(&mut self, seed: u64) {
         self.rng = Rng::seed(seed);
         self.terrain.reset(&self.map);
+        if self.config.compat_zero_resource_tiles_deplete {
+            for i in 0..self.terrain.kind.len() {
+                let k = match self.terrain.kind[i] {
+                    TileKind::Spawn | TileKind::Desert => TileKind::Grass,
+                    TileKind::Water => TileKind::Desert,
+                    k => k,
+                };
+                self.terrain.set_kind(i, k);
+            }
+        }
         self.live.clear();
         self.free.clear();
         self.free.extend((0..self.units.len() as u16).rev());
@@ -184,8 +197,12 @@ impl Game {
         }
         self.ticks += 1;
         if self.defeat_check {
+            // Outside changes (scenario setup through `player_mut`); in play the defeat rule
+            // runs only at a death, as in the original.
             self.defeat_check = false;
-            self.evaluate_players();
+            for p in 0..self.players.len() {
+                self.evaluate_player(p);
+            }
         }
     }
 
@@ -202,7 +219,8 @@ impl Game {
 
     fn update_unit(&mut self, slot: u16, state: UnitState) {
         match state {
-            UnitState::Idle | UnitState::Despawned | UnitState::Dead => {}
+            UnitState::Idle | UnitState::Despawned => {}
+            UnitState::Dead => self.kill(slot),
             UnitState::Spawning => self.update_spawning(slot),
             UnitState::Walking => self.update_walking(slot),
             UnitState::Harvesting => self.update_harvesting(slot),
@@ -211,23 +229,44 @@ impl Game {
         }
     }
 
-    /// The defeat rule and the terminal signal (§1.4). A game ends once any player is defeated
-    /// (the original ends it when exactly one is, which misses simultaneous defeats).
-    fn evaluate_players(&mut self) {
-        let mut any = false;
-        for p in &mut self.players {
-            if !p.defeated && !p.still_playing() {
-                p.defeated = true;
-            }
-            any |= p.defeated;
+    /// After a death of one of `owner`'s units (the original's `Dead::update`): the defeat
+    /// rule for that player (§1.4), then the terminal signal. The game ends once any player is
+    /// defeated; the original ends it only when exactly one is, which misses simultaneous
+    /// defeats (`compat_terminal_exactly_one` asks for that).
+    pub(crate) fn evaluate_after_death(&mut self, owner: usize) {
+        let p = &mut self.players[owner];
+        if !p.defeated && !p.still_playing() {
+            p.defeated = true;
         }
-        if !any || !self.config.terminal_signal {
+        self.evaluate_terminal();
+    }
+
+    fn evaluate_player(&mut self, p: usize) {
+        let pl = &mut self.players[p];
+        if !pl.defeated && !pl.still_playing() {
+            pl.defeated = true;
+        }
+        self.evaluate_terminal();
+    }
+
+    fn evaluate_terminal(&mut self) {
+        if !self.config.terminal_signal || self.terminal {
+            return;
+        }
+        let lost = |p: &Player| p.defeated || !p.still_playing();
+        let c = self.players.iter().filter(|p| lost(p)).count();
+        let end = if self.config.compat_terminal_exactly_one {
+            c == 1
+        } else {
+            c >= 1
+        };
+        if !end {
             return;
         }
         self.terminal = true;
         let mut best: Option<(usize, f64)> = None;
         let mut tie = false;
-        for (i, p) in self.players.iter().enumerate().filter(|(_, p)| !p.defeated) {
+        for (i, p) in self.players.iter().enumerate().filter(|(_, p)| !lost(p)) {
             let s = p.score();
             match best {
                 Some((_, b)) if s < b => {}

@@ -1,47 +1,144 @@
-//! Walking (docs/games.md §1.2): a unit leaves its tile every `tickModifier × walk modifier` ticks
-//! (the modifier of the tile being left), along a shortest 8-connected path. A blocked next
-//! tile ends the walk, as in the original.
+//! Walking and the state machine of a unit (docs/games.md §1.2), as the original runs them
+//! (`Unit::transitionState`, `state/Walking.cpp`):
+//! - [`Game::enter`] ends the current state and starts the next one; [`Game::pop_state`] ends it
+//!   and resumes the last queued state (without restarting it), or idles.
+//! - A walk plans its whole path when it starts. A unit leaves its tile after waiting
+//!   `ceil(tickModifier × walk modifier)` ticks there (the modifier of the tile being left: 1 on
+//!   Grass, 0.5 on Desert and Lava, 0 on the Spawn tile) and one more; the wait is kept across
+//!   walks. A blocked next tile ends the walk, and so does an empty path, one tick after the
+//!   last step.
 
 use super::Game;
-use super::units::{Goal, NONE, UnitState};
+use super::map::TileKind;
+use super::units::{Goal, NONE, QUEUE_CAP, UnitState, distance_to};
 
 impl Game {
-    /// Order a walk to the neighbouring walkable `tile` (the Move actions): no path search.
-    pub(crate) fn order_step(&mut self, slot: u16, tile: u16) {
-        let u = &mut self.units[slot as usize];
-        u.state = UnitState::Walking;
-        u.resume = None;
-        u.goal = Goal::Tile(tile);
-        u.path[0] = tile;
-        u.path_len = 1;
-        u.path_pos = 0;
-        u.path_cut = false;
-        u.steps_left = 0;
+    /// End the current state of `slot` and start `next` (the original's
+    /// `transitionState(next)`: the old state's `end`, the new one's `init`).
+    pub(crate) fn enter(&mut self, slot: u16, next: UnitState) {
+        self.end_state(slot);
+        self.units[slot as usize].state = next;
+        match next {
+            UnitState::Walking => self.walk_init(slot),
+            UnitState::Harvesting => {
+                let u = &mut self.units[slot as usize];
+                u.harvest_timer = 0;
+                u.harvest_phase = 0;
+            }
+            _ => {}
+        }
     }
 
-    /// Start walking toward `goal`; when the walk ends the unit takes up `resume` (or goes idle).
-    /// `steps` > 0 ends the walk after that many steps (combat re-checks its range). Returns
-    /// false, leaving the unit's state alone, when no path exists or the goal is already met.
-    pub(crate) fn start_walk(
-        &mut self,
-        slot: u16,
-        goal: Goal,
-        resume: Option<UnitState>,
-        steps: u16,
-    ) -> bool {
-        let u = &self.units[slot as usize];
-        if !u.placed || !u.stats().mobile {
-            return false;
-        }
-        if !self.plan_path(slot, goal) {
-            return false;
-        }
+    /// End the current state and resume the last queued one, or idle (the original's
+    /// `transitionState()`: a resumed state is not restarted).
+    pub(crate) fn pop_state(&mut self, slot: u16) {
+        self.end_state(slot);
         let u = &mut self.units[slot as usize];
-        u.state = UnitState::Walking;
-        u.resume = resume;
-        u.goal = goal;
-        u.steps_left = steps;
-        true
+        u.state = if u.queue_len > 0 {
+            u.queue_len -= 1;
+            u.queue[u.queue_len as usize]
+        } else {
+            UnitState::Idle
+        };
+    }
+
+    /// Queue `state` to resume after the current one.
+    pub(crate) fn enqueue(&mut self, slot: u16, state: UnitState) {
+        let u = &mut self.units[slot as usize];
+        if (u.queue_len as usize) == QUEUE_CAP {
+            // Never reached in play; drop the oldest rather than grow.
+            u.queue.copy_within(1.., 0);
+            u.queue_len -= 1;
+        }
+        u.queue[u.queue_len as usize] = state;
+        u.queue_len += 1;
+    }
+
+    /// A new order from a player: drops the queued states, unless the original's behaviour is
+    /// asked for (`compat_orders_keep_queue`); forgets a chase's steps likewise.
+    pub(crate) fn new_order(&mut self, slot: u16) {
+        let (keep, stale) = (
+            self.config.compat_orders_keep_queue,
+            self.config.compat_stale_walk_steps,
+        );
+        let u = &mut self.units[slot as usize];
+        if !keep {
+            u.queue_len = 0;
+        }
+        if !stale {
+            u.steps_left = 0;
+        }
+    }
+
+    fn end_state(&mut self, slot: u16) {
+        let u = &mut self.units[slot as usize];
+        match u.state {
+            UnitState::Walking => {
+                u.path_len = 0;
+                u.path_pos = 0;
+                u.path_cut = false;
+            }
+            UnitState::Building => {
+                u.build_entity = NONE;
+                u.build_timer = 0;
+            }
+            UnitState::Spawning => u.built_by = NONE,
+            _ => {}
+        }
+    }
+
+    /// The first walkable tile in breadth-first order over all tiles from `start` (itself
+    /// first; neighbours in [`super::terrain::NEIGHBOURS`] order): the original's
+    /// `find_first_walkable_tile`.
+    pub(crate) fn bfs_walkable(&mut self, start: u16) -> Option<u16> {
+        let Game { path, terrain, .. } = self;
+        let t = &*terrain;
+        path.search(t, start, |_| true, |_, _, i| t.walkable(i), &mut [])
+            .map(|f| f.end)
+    }
+
+    /// As [`Game::bfs_walkable`], for a harvestable tile (`find_first_harvestable_tile`).
+    pub(crate) fn bfs_harvestable(&mut self, start: u16) -> Option<u16> {
+        let Game { path, terrain, .. } = self;
+        let t = &*terrain;
+        path.search(t, start, |_| true, |_, _, i| t.harvestable(i), &mut [])
+            .map(|f| f.end)
+    }
+
+    /// Order a walk to `tile` (a Move action, or a walk of harvesting or combat).
+    pub(crate) fn order_walk(&mut self, slot: u16, tile: u16) {
+        self.units[slot as usize].walk_goal = tile;
+        self.enter(slot, UnitState::Walking);
+    }
+
+    /// Plan the walk to `walk_goal` (the original's `Walking::init`): to the nearest walkable
+    /// tile if the goal is not walkable; one step if it is a neighbour; else a shortest path.
+    fn walk_init(&mut self, slot: u16) {
+        let goal = self.units[slot as usize].walk_goal;
+        if goal == NONE {
+            return;
+        }
+        let goal = if self.terrain.walkable(goal) {
+            goal
+        } else {
+            match self.bfs_walkable(goal) {
+                Some(g) => g,
+                None => return,
+            }
+        };
+        let u = &mut self.units[slot as usize];
+        u.path_len = 0;
+        u.path_pos = 0;
+        u.path_cut = false;
+        u.walk_goal = goal;
+        u.goal = Goal::Tile(goal);
+        let (gx, gy) = self.terrain.xy(goal);
+        if distance_to(u.x as i32, u.y as i32, gx, gy) == 1 {
+            u.path[0] = goal;
+            u.path_len = 1;
+            return;
+        }
+        self.plan_path(slot, Goal::Tile(goal));
     }
 
     /// Search a path to `goal` into the unit's path buffer; false if none or already there.
@@ -56,7 +153,7 @@ impl Game {
         let start = terrain.idx(u.x as i32, u.y as i32);
         let w = terrain.width;
         let t = &*terrain;
-        let found = path.search(
+        let found = path.search_walk(
             t,
             start,
             |i| t.walkable(i),
@@ -74,41 +171,47 @@ impl Game {
         }
     }
 
+    /// Ticks a unit waits on a tile of `kind` before it steps on.
+    fn walk_wait(&self, kind: TileKind) -> u32 {
+        match kind {
+            TileKind::Grass => self.walk_ticks[2],
+            TileKind::Desert | TileKind::Lava => self.walk_ticks[1],
+            _ => 0,
+        }
+    }
+
     pub(crate) fn update_walking(&mut self, slot: u16) {
         let u = &self.units[slot as usize];
         if u.path_pos >= u.path_len {
             let (cut, goal) = (u.path_cut, u.goal);
             if !(cut && self.plan_path(slot, goal)) {
-                self.end_walk(slot);
+                self.pop_state(slot);
+                return;
             }
-            return;
         }
+        let u = &self.units[slot as usize];
         let here = self.terrain.idx(u.x as i32, u.y as i32);
-        let interval = self.walk_ticks[self.terrain.kind[here as usize].walk_halves() as usize];
+        let wait = self.walk_wait(self.terrain.kind[here as usize]);
         let u = &mut self.units[slot as usize];
-        u.walk_timer += 1;
-        if u.walk_timer < interval {
+        if u.walk_timer < wait {
+            u.walk_timer += 1;
             return;
         }
         let next = u.path[u.path_pos as usize];
+        u.path_pos += 1;
         if next == NONE || !self.terrain.walkable(next) {
-            self.end_walk(slot);
+            self.pop_state(slot);
             return;
         }
         self.step_to(slot, next);
         let u = &mut self.units[slot as usize];
         u.walk_timer = 0;
-        u.path_pos += 1;
-        if u.steps_left > 0 {
-            u.steps_left -= 1;
-            if u.steps_left == 0 {
-                self.end_walk(slot);
-                return;
-            }
+        let steps = u.steps_left;
+        if steps == 1 {
+            self.pop_state(slot);
         }
-        let u = &self.units[slot as usize];
-        if u.path_pos >= u.path_len && !u.path_cut {
-            self.end_walk(slot);
+        if steps >= 1 {
+            self.units[slot as usize].steps_left -= 1;
         }
     }
 
@@ -125,26 +228,5 @@ impl Game {
         u.y = y as i16;
         self.terrain.occupant[next as usize] = slot;
         self.note_lava_entry(slot);
-    }
-
-    /// A walk is over: take up the resumed state, or go idle.
-    pub(crate) fn end_walk(&mut self, slot: u16) {
-        let u = &mut self.units[slot as usize];
-        u.state = u.resume.take().unwrap_or(UnitState::Idle);
-        u.path_len = 0;
-        u.path_pos = 0;
-        u.path_cut = false;
-        u.steps_left = 0;
-    }
-
-    /// Drop whatever the unit was doing (a new order replaces it).
-    pub(crate) fn go_idle(&mut self, slot: u16) {
-        let u = &mut self.units[slot as usize];
-        u.state = UnitState::Idle;
-        u.resume = None;
-        u.path_len = 0;
-        u.path_pos = 0;
-        u.path_cut = false;
-        u.steps_left = 0;
     }
 }

@@ -54,6 +54,32 @@ impl PathFinder {
         goal: impl Fn(i32, i32, u16) -> bool,
         out: &mut [u16],
     ) -> Option<Found> {
+        self.search_with(t, start, passable, goal, out, false)
+    }
+
+    /// As [`PathFinder::search`] for a walk: a diagonal step needs one of its two orthogonal
+    /// neighbours passable (the original's Jump Point Search does not squeeze between two
+    /// blocked tiles).
+    pub fn search_walk(
+        &mut self,
+        t: &Terrain,
+        start: u16,
+        passable: impl Fn(u16) -> bool,
+        goal: impl Fn(i32, i32, u16) -> bool,
+        out: &mut [u16],
+    ) -> Option<Found> {
+        self.search_with(t, start, passable, goal, out, true)
+    }
+
+    fn search_with(
+        &mut self,
+        t: &Terrain,
+        start: u16,
+        passable: impl Fn(u16) -> bool,
+        goal: impl Fn(i32, i32, u16) -> bool,
+        out: &mut [u16],
+        no_tunnel: bool,
+    ) -> Option<Found> {
         let (sx, sy) = t.xy(start);
         if goal(sx, sy, start) {
             return Some(Found {
@@ -79,6 +105,14 @@ impl PathFinder {
                 }
                 let n = t.idx(nx, ny);
                 if self.stamp[n as usize] == g || !passable(n) {
+                    continue;
+                }
+                if no_tunnel
+                    && dx != 0
+                    && dy != 0
+                    && !passable(t.idx(cx + dx, cy))
+                    && !passable(t.idx(cx, cy + dy))
+                {
                     continue;
                 }
                 self.stamp[n as usize] = g;

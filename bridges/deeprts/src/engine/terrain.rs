@@ -29,6 +29,9 @@ pub struct Terrain {
     /// instead of rebuilding them from `kind` on every step.
     kind_planes: Vec<f32>,
     pub resources: Vec<u16>,
+    /// The resource (0 gold, 1 lumber, 2 stone) each tile yields, as it was on the map: the
+    /// original keeps a tile's yields after it is depleted.
+    pub yields: Vec<u8>,
     /// Unit slot standing on each tile, or [`NONE`].
     pub occupant: Vec<u16>,
     /// Column and row of each tile index (saves a division on hot paths).
@@ -45,6 +48,11 @@ impl Terrain {
             kind: map.tiles.clone(),
             kind_planes: vec![0.0; TILE_KINDS * n],
             resources: vec![0; n],
+            yields: map
+                .tiles
+                .iter()
+                .map(|k| k.resource().unwrap_or(0) as u8)
+                .collect(),
             occupant: vec![NONE; n],
             tile_x: (0..n).map(|i| (i as i32 % map.width) as i16).collect(),
             tile_y: (0..n).map(|i| (i as i32 / map.width) as i16).collect(),

@@ -194,7 +194,10 @@ impl UnitState {
 pub const NONE: u16 = u16::MAX;
 
 /// Steps of a walking path kept per unit; longer paths are re-planned when these run out.
-pub const PATH_CAP: usize = 24;
+pub const PATH_CAP: usize = 64;
+
+/// States a unit can have queued behind the current one (the original's `stateList`).
+pub const QUEUE_CAP: usize = 8;
 
 /// What a walk is heading for; re-planning uses it when a long path was cut at [`PATH_CAP`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -261,10 +264,15 @@ pub struct Unit {
     pub carry: [i32; 3],
     /// A building supplies food only once it is complete.
     pub(crate) supplying: bool,
-    /// The state a walk resumes when it ends (the original's state stack, one deep).
-    pub(crate) resume: Option<UnitState>,
+    /// States queued behind the current one, the last resumed first (the original's
+    /// `stateList`): a walk that ends resumes the harvest or combat that started it.
+    pub(crate) queue: [UnitState; QUEUE_CAP],
+    pub(crate) queue_len: u8,
 
+    /// Ticks waited on the current tile; kept across walks, as the original keeps it.
     pub(crate) walk_timer: u32,
+    /// The tile the walk heads for (the original's `walkingGoalID`).
+    pub(crate) walk_goal: u16,
     pub(crate) goal: Goal,
     pub(crate) path: [u16; PATH_CAP],
     pub(crate) path_len: u8,
@@ -276,7 +284,6 @@ pub struct Unit {
     pub(crate) harvest_timer: u32,
     pub(crate) harvest_target: u16,
     pub(crate) harvest_phase: u8,
-    pub(crate) retries: u8,
 
     pub(crate) combat_timer: u32,
     pub(crate) combat_target: u16,
@@ -306,8 +313,10 @@ impl Unit {
             hp: kind.stats().hp,
             carry: [0; 3],
             supplying: false,
-            resume: None,
+            queue: [UnitState::Idle; QUEUE_CAP],
+            queue_len: 0,
             walk_timer: 0,
+            walk_goal: NONE,
             goal: Goal::Tile(NONE),
             path: [NONE; PATH_CAP],
             path_len: 0,
@@ -317,7 +326,6 @@ impl Unit {
             harvest_timer: 0,
             harvest_target: NONE,
             harvest_phase: 0,
-            retries: 0,
             combat_timer: combat_interval,
             combat_target: NONE,
             build_timer: 0,

@@ -58,14 +58,19 @@ pub fn with_hall(harvest_forever: bool) -> (Game, u16, u16) {
     });
     let hall = first(&g, 0, UnitKind::TownHall);
     assert_eq!(at(&g, hall), (1, 1));
-    assert_eq!(g.player(0).selected, hall, "the new Town Hall is selected");
+    assert_eq!(
+        g.player(0).selected,
+        deeprts::engine::NONE,
+        "the builder went inside; nothing is selected (the original selects no new unit)"
+    );
     ticks(&mut g, 1);
     let p = first(&g, 0, UnitKind::Peasant);
     assert_eq!(at(&g, p), (4, 1), "the builder comes out next to its hall");
     select(&mut g, 0, p);
     for _ in 0..2 {
         g.do_action(0, Action::MoveDown);
-        ticks(&mut g, 10);
+        // A step waits tm ticks on the tile and leaves on the next (the original's timer).
+        ticks(&mut g, 11);
     }
     assert_eq!(at(&g, p), (4, 3));
     (g, hall, p)
