@@ -18,9 +18,9 @@ shift 6 || shift $#
 mkdir -p "$out"
 ours=${LOCKSTEP:-${CARGO_TARGET_DIR:-target}/release/examples/lockstep}
 [ -x "$ours" ] || { echo "compare.sh: $ours missing: cargo build --release -p deeprts --example lockstep" >&2; exit 2; }
-for map in ${MAPS:-10x10-2p 15x15-2p 15x15-2p-lava 21x21-lava-maze}; do
+for map in ${MAPS:-10x10-2p 15x15-2p 15x15-2p-lava 21x21-lava-maze 21x21-lava-maze-narrow}; do
     players=2
-    [ "$map" = 21x21-lava-maze ] && players=1
+    case $map in 21x21-lava-maze*) players=1 ;; esac
     for g in $(seq 1 "$games"); do
         t="$out/$map.$g"
         rc=0
