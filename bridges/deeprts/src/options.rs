@@ -10,7 +10,7 @@
 use bot_host_sdk::options::{Kind, OptionDef, Options};
 use bot_host_sdk::{BridgeError, Config};
 
-use crate::engine::{ActionSet, GameConfig, Map};
+use crate::engine::{ActionSet, GameConfig, Map, TileKind};
 use crate::observation::PlaneLayout;
 use crate::scenario::{
     CostKind, RewardKind, Routes, ScenarioKind, ScenarioRules, StartKind, TIME_LIMIT_ROUTES,
@@ -38,7 +38,8 @@ pub const OPTIONS: &[OptionDef] = &[
             min: 1,
             max: 10_000,
         },
-        "ticks per env step (default 1; lava_maze: tick_modifier)",
+        "ticks per env step (default 1; lava_maze: tick_modifier + 1, the ticks of one grass \
+         tile)",
     ),
     OptionDef::new(
         "max_steps",
@@ -277,7 +278,8 @@ pub fn settings(c: &Config) -> Result<Settings, BridgeError> {
         )));
     }
     let default_skip = match kind {
-        ScenarioKind::LavaMaze => cfg.tick_modifier as i64,
+        // One step walks one grass tile: the ticks from arriving on it to arriving on the next.
+        ScenarioKind::LavaMaze => cfg.ticks_per_tile(TileKind::Grass) as i64,
         _ => 1,
     };
     let frame_skip = o.opt_int("frame_skip").unwrap_or(default_skip) as u32;
@@ -385,11 +387,21 @@ mod tests {
             (ActionSet::Full16, PlaneLayout::OneHot)
         );
         let s = parse(r#"{"scenario": "lava_maze"}"#).unwrap();
-        assert_eq!(s.frame_skip, 10, "lava_maze: frame_skip = tick_modifier");
+        assert_eq!(
+            s.frame_skip, 11,
+            "lava_maze: frame_skip = tick_modifier + 1"
+        );
         assert_eq!(s.config.tile_damage_modifier, 100.0);
         assert_eq!(s.rules.cost, CostKind::Lava);
-        assert_eq!((s.rules.start, s.rules.lava_reward), (StartKind::Route, -10.0));
-        assert_eq!(s.max_steps, 4 * s.rules.optimal_route, "the spawn's time limit");
+        assert_eq!(
+            (s.rules.start, s.rules.lava_reward),
+            (StartKind::Route, -10.0)
+        );
+        assert_eq!(
+            s.max_steps,
+            4 * s.rules.optimal_route,
+            "the spawn's time limit"
+        );
         assert!(s.max_steps_from_route);
         let s =
             parse(r#"{"scenario": "gold_collect", "barracks": true, "start_gold": 7}"#).unwrap();

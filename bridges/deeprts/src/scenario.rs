@@ -393,7 +393,8 @@ impl Routes {
 }
 
 /// The lava-free shortest walk from `start` to a tile next to gold: its env steps (each tile
-/// costs `ceil(ticks to leave it / frame_skip)`) and its tile count, the tiles in `path`.
+/// costs `ceil(ticks from arriving on it to arriving on the next / frame_skip)`,
+/// [`GameConfig::ticks_per_tile`]) and its tile count, the tiles in `path`.
 fn route(
     t: &Terrain,
     config: &GameConfig,
@@ -414,7 +415,7 @@ fn route(
     let mut steps = 0u64;
     let mut here = start;
     for &next in &path[..found.steps] {
-        let ticks = config.walk_interval(t.kind[here as usize].walk_halves());
+        let ticks = config.ticks_per_tile(t.kind[here as usize]);
         steps += ticks.div_ceil(frame_skip) as u64;
         here = next;
     }
@@ -422,7 +423,7 @@ fn route(
 }
 
 /// The lava maze's optimal route in env steps: the lava-free shortest walk from spawn 0 to a
-/// tile next to gold, each tile costing `ceil(ticks to leave it / frame_skip)` steps.
+/// tile next to gold, each tile costing `ceil(GameConfig::ticks_per_tile / frame_skip)` steps.
 pub fn optimal_route(map: &Map, config: &GameConfig, frame_skip: u32) -> Result<u64, String> {
     let game = Game::new(map, config.clone(), 1, 0)?;
     let t = game.terrain();

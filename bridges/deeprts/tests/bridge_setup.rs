@@ -89,8 +89,8 @@ fn specs_follow_the_scenario_and_the_options() {
     assert_eq!((s.planes.low, s.planes.high), (-1.0, 20.0));
     assert_eq!(
         p.bridge().settings().frame_skip,
-        10,
-        "lava maze: one step per grass tile"
+        11,
+        "lava maze: one step per grass tile (tick_modifier ticks of wait, one of the step)"
     );
     let p = pool(
         r#"{"options":{"scenario":"gold_collect","frame_skip":4,"max_steps":50}}"#,

@@ -41,8 +41,7 @@ fn replay(name: &str) {
     let setup = Setup::with_script(&args[0], &map_text, &args, script.as_deref())
         .unwrap_or_else(|e| panic!("{name}: {e}"));
     let ours = run(&setup).unwrap_or_else(|e| panic!("{name}: {e}"));
-    let theirs_out = peer_output;
-    if let Some((n, a, b)) = first_difference(&ours, &theirs_out) {
+    if let Some((n, a, b)) = first_difference(&ours, peer_output) {
         panic!("{name}: line {n} differs\n  ours:   {a}\n  theirs: {b}");
     }
 }

@@ -74,8 +74,13 @@ fn a_full_worker_walks_home_delivers_and_walks_back() {
         g.do_action(0, Action::Harvest),
         "the gold at (7, 4) is a neighbour"
     );
-    ticks(&mut g, 52);
+    // Full after 1 + 10 × 6 = 61 ticks (as in the test above); the full load is noticed
+    // after one more harvest wait (6 ticks) and the walk home starts the tick after.
+    ticks(&mut g, 61);
     assert_eq!(g.unit(p).carry[0], 10);
+    ticks(&mut g, 6);
+    assert_eq!(g.unit(p).state, UnitState::Harvesting, "still at the gold");
+    ticks(&mut g, 1);
     assert_eq!(
         g.unit(p).state,
         UnitState::Walking,
@@ -93,8 +98,13 @@ fn a_full_worker_walks_home_delivers_and_walks_back() {
             assert!(at(&g, p) != (6, 3), "after walking away from the gold");
             delivered = Some(g.ticks());
         }
-        if delivered.is_some() && back.is_none() && at(&g, p) == (6, 3) {
+        if let Some(t) = back
+            && g.ticks() == t + 1
+        {
+            // The walk back ends the tick after its last step, and the harvest resumes.
             assert_eq!(g.unit(p).state, UnitState::Harvesting, "back to work");
+        }
+        if delivered.is_some() && back.is_none() && at(&g, p) == (6, 3) {
             assert_eq!(g.unit(p).carry, [0; 3]);
             back = Some(g.ticks());
         }
@@ -108,7 +118,13 @@ fn a_depleted_tile_turns_into_grass_and_the_worker_moves_on() {
     let (mut g, _, p) = with_hall(true);
     g.set_resources(4, 4, 3);
     g.do_action(0, Action::Harvest);
-    ticks(&mut g, 16);
+    // One tick to start, then 3 × (ceil(tm/2) + 1) = 18: the tile turns on the 19th.
+    ticks(&mut g, 18);
+    assert_eq!(
+        g.terrain().kind[g.terrain().idx(4, 4) as usize],
+        TileKind::Gold
+    );
+    ticks(&mut g, 1);
     let t = g.terrain();
     let i = t.idx(4, 4) as usize;
     assert_eq!(t.kind[i], TileKind::Grass);
@@ -116,11 +132,10 @@ fn a_depleted_tile_turns_into_grass_and_the_worker_moves_on() {
     let plane = |k: TileKind| t.kind_planes()[(k.code() as usize - 1) * t.len() + i];
     assert_eq!((plane(TileKind::Gold), plane(TileKind::Grass)), (0.0, 1.0));
     assert_eq!(g.unit(p).carry[0], 3);
-    ticks(&mut g, 5);
     assert_eq!(
         g.unit(p).state,
         UnitState::Idle,
-        "no other resource on the map"
+        "no other resource on the map: idle in the same tick"
     );
 }
 
@@ -135,8 +150,12 @@ fn buildings_need_a_free_footprint_and_are_paid_at_order_time() {
         "Town Hall footprint hits the wall"
     );
     g.do_action(0, Action::MoveDownRight);
-    ticks(&mut g, 11);
-    assert_eq!(at(&g, p), (2, 2));
+    ticks(&mut g, 2);
+    assert_eq!(
+        at(&g, p),
+        (2, 2),
+        "off the spawn tile in one tick, idle the next"
+    );
     assert!(
         !g.is_legal(0, Action::Build0),
         "the spawn tile (1, 1) is not walkable"
@@ -144,6 +163,11 @@ fn buildings_need_a_free_footprint_and_are_paid_at_order_time() {
     g.do_action(0, Action::MoveRight);
     ticks(&mut g, 11);
     assert_eq!(at(&g, p), (3, 2));
+    assert!(
+        !g.is_legal(0, Action::Build0),
+        "`Unit::build` needs an idle unit; the walk ends the tick after its step"
+    );
+    ticks(&mut g, 1);
     let (gold, lumber) = (g.player(0).gold, g.player(0).lumber);
     assert!(g.do_action(0, Action::Build0));
     assert_eq!(
@@ -152,16 +176,22 @@ fn buildings_need_a_free_footprint_and_are_paid_at_order_time() {
     );
     let hall = first(&g, 0, UnitKind::TownHall);
     assert_eq!(at(&g, hall), (2, 1), "top-left = builder tile - floor(3/2)");
-    assert_eq!(g.player(0).selected, hall);
+    assert_eq!(
+        g.player(0).selected,
+        deeprts::engine::NONE,
+        "the builder went inside and lost the selection; the original selects no new unit"
+    );
     assert!(!g.unit(p).placed, "the builder is inside");
     assert_eq!(g.unit(p).state, UnitState::Building);
     assert_eq!(g.unit(hall).state, UnitState::Spawning);
     let food = g.player(0).food;
-    ticks(&mut g, 599);
+    // `Spawning::update`: the timer counts to 60 × tm = 600 and the structure is done on the
+    // tick after (601).
+    ticks(&mut g, 600);
     assert_eq!(
         g.unit(hall).state,
         UnitState::Spawning,
-        "60 × tm = 600 ticks"
+        "60 × tm = 600 ticks, done on the next"
     );
     g.clear_events();
     ticks(&mut g, 1);
@@ -257,7 +287,7 @@ fn food_limits_training_and_farms_raise_it() {
 fn the_score_follows_the_formula() {
     let (mut g, _, _) = with_hall(true);
     g.do_action(0, Action::Harvest);
-    ticks(&mut g, 52);
+    ticks(&mut g, 61);
     let p = g.player(0);
     // 0.5·(2·10 gold) + 2·1 created (the free hall) + 2 alive + 0 damage.
     assert_eq!(p.stats.gathered, [10, 0, 0]);
@@ -286,10 +316,16 @@ fn training_spawns_next_to_the_building_and_the_selection_stays() {
     );
     assert_eq!(g.unit(new).state, UnitState::Spawning);
     assert_eq!(g.unit(hall).state, UnitState::Building);
-    ticks(&mut g, 449);
+    // `Spawning::update` counts to the duration and places the unit on the tick after.
+    ticks(&mut g, 450);
     assert!(!g.unit(new).placed, "45 × tm = 450 ticks");
+    assert_eq!(
+        g.unit(hall).state,
+        UnitState::Idle,
+        "the hall is free again"
+    );
     ticks(&mut g, 1);
-    assert!(g.unit(new).placed);
+    assert!(g.unit(new).placed, "placed on tick 451");
     let hall_u = g.unit(hall);
     assert_eq!(g.unit(new).distance_to_unit(hall_u), 1, "next to the hall");
 }

@@ -8,23 +8,42 @@ use common::*;
 use deeprts::engine::{Action, GameEvent, NONE, UnitKind, UnitState};
 
 #[test]
-fn a_move_takes_tick_modifier_ticks_per_grass_tile() {
+fn a_move_takes_tick_modifier_plus_one_ticks_per_grass_tile() {
+    // The original's `Walking::update`: while `walking_timer < walking_interval × walk
+    // modifier of the tile the unit stands on` it counts the timer up and waits; on the next
+    // tick it steps. The walk state ends one tick after the last step (an empty path calls
+    // `transitionState`). Walk modifiers (`tile_properties.json`): Grass 1, Spawn 0.
     let mut g = game(&OPEN, 1, |_| {});
     let p = first(&g, 0, UnitKind::Peasant);
     assert_eq!(at(&g, p), (2, 2));
     assert!(g.do_action(0, Action::MoveRight));
     assert_eq!(g.unit(p).state, UnitState::Walking);
-    ticks(&mut g, 9);
-    assert_eq!(at(&g, p), (2, 2), "still walking after 9 of 10 ticks");
     ticks(&mut g, 1);
-    assert_eq!(at(&g, p), (3, 2));
+    assert_eq!(
+        at(&g, p),
+        (3, 2),
+        "the spawn tile (modifier 0) is left at once"
+    );
+    assert_eq!(
+        g.unit(p).state,
+        UnitState::Walking,
+        "the walk ends a tick later"
+    );
+    ticks(&mut g, 1);
+    assert_eq!(g.unit(p).state, UnitState::Idle);
+    assert!(g.do_action(0, Action::MoveRight));
+    ticks(&mut g, 10);
+    assert_eq!(at(&g, p), (3, 2), "grass: waits tm = 10 ticks");
+    ticks(&mut g, 1);
+    assert_eq!(at(&g, p), (4, 2), "and steps on the 11th");
+    ticks(&mut g, 1);
     assert_eq!(g.unit(p).state, UnitState::Idle);
     // Re-issuing the same move every tick does not restart the walk.
-    for _ in 0..10 {
+    for _ in 0..11 {
         g.do_action(0, Action::MoveRight);
         g.update();
     }
-    assert_eq!(at(&g, p), (4, 2));
+    assert_eq!(at(&g, p), (5, 2));
 }
 
 #[test]
@@ -32,19 +51,16 @@ fn desert_and_lava_are_left_in_half_the_time() {
     let mut g = game(&["#####", "#Pdd#", "#####"], 1, |c| {
         c.tile_damage_modifier = 0.0
     });
+    // Desert's walk modifier is 0.5: the wait is ceil(0.5 × tm) = 5 ticks, the step the 6th.
     let p = first(&g, 0, UnitKind::Peasant);
     g.do_action(0, Action::MoveRight);
-    ticks(&mut g, 10);
-    assert_eq!(
-        at(&g, p),
-        (2, 1),
-        "the spawn tile walks like grass: 10 ticks"
-    );
+    ticks(&mut g, 1);
+    assert_eq!(at(&g, p), (2, 1), "the spawn tile (modifier 0): 1 tick");
     g.do_action(0, Action::MoveRight);
-    ticks(&mut g, 4);
+    ticks(&mut g, 5);
     assert_eq!(at(&g, p), (2, 1));
     ticks(&mut g, 1);
-    assert_eq!(at(&g, p), (3, 1), "desert: 5 ticks");
+    assert_eq!(at(&g, p), (3, 1), "desert: 5 + 1 ticks");
 }
 
 #[test]
@@ -177,16 +193,20 @@ fn lava_burns_every_tick_and_the_maze_modifier_kills_at_once() {
     let mut g = game(&rows, 1, |_| {});
     let p = first(&g, 0, UnitKind::Peasant);
     g.do_action(0, Action::MoveRight);
-    ticks(&mut g, 10);
-    assert_eq!(at(&g, p), (2, 1));
+    ticks(&mut g, 1);
+    assert_eq!(at(&g, p), (2, 1), "off the spawn tile in one tick");
     assert_eq!(g.unit(p).hp, 29, "one damage on the arrival tick");
     assert_eq!(g.player(0).stats.lava_touches, 1);
     ticks(&mut g, 4);
-    assert_eq!(g.unit(p).hp, 25);
+    assert_eq!(g.unit(p).hp, 25, "and one every tick on lava");
 
+    // 100 damage on arrival; the killed unit stays (Dead) on its tile until its next update,
+    // where the original removes it and checks the defeat rule.
     let mut g = game(&rows, 1, |c| c.tile_damage_modifier = 100.0);
     g.do_action(0, Action::MoveRight);
-    ticks(&mut g, 10);
+    ticks(&mut g, 1);
+    assert!(!g.is_terminal(), "dead, not yet removed");
+    ticks(&mut g, 1);
     let kinds: Vec<_> = g.events().as_slice().to_vec();
     assert!(
         kinds
@@ -207,30 +227,38 @@ fn lava_burns_every_tick_and_the_maze_modifier_kills_at_once() {
 
 #[test]
 fn next_and_previous_cycle_through_every_unit_buildings_included() {
+    // The original's `Player::nextUnit` / `previousUnit`: the selection's index in the unit
+    // list (0 when nothing is selected, `_getNextPrevUnitIdx`) plus or minus one, wrapped.
     let mut g = game(&OPEN, 1, |c| c.instant_town_hall = true);
     ticks(&mut g, 1);
     let units = g.player(0).units.clone();
     assert_eq!(units.len(), 2);
-    assert_eq!(g.player(0).selected, units[1]);
-    g.do_action(0, Action::NextUnit);
-    assert_eq!(g.player(0).selected, units[0], "wraps forward");
-    g.do_action(0, Action::PreviousUnit);
     assert_eq!(
         g.player(0).selected,
-        units[1],
-        "wraps backward (the original indexes -1)"
+        NONE,
+        "the Peasant that went into its hall lost the selection; the hall is not selected"
     );
-    // With nothing selected, Next takes the first unit and Previous the last.
-    g.player_mut(0).selected = NONE;
     assert!(
         !g.is_legal(0, Action::MoveLeft),
         "unit actions need a selection"
     );
     g.do_action(0, Action::NextUnit);
-    assert_eq!(g.player(0).selected, units[0]);
+    assert_eq!(
+        g.player(0).selected,
+        units[1],
+        "nothing selected: index 0, Next takes the second unit"
+    );
+    g.do_action(0, Action::NextUnit);
+    assert_eq!(g.player(0).selected, units[0], "wraps forward");
+    g.do_action(0, Action::PreviousUnit);
+    assert_eq!(g.player(0).selected, units[1], "wraps backward to the last");
     g.player_mut(0).selected = NONE;
     g.do_action(0, Action::PreviousUnit);
-    assert_eq!(g.player(0).selected, units[1]);
+    assert_eq!(
+        g.player(0).selected,
+        units[1],
+        "nothing selected: index 0, Previous takes the last"
+    );
     let one = game(&OPEN, 1, |_| {});
     assert!(
         !one.is_legal(0, Action::NextUnit),

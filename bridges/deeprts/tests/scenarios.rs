@@ -46,6 +46,30 @@ fn rules_beats_random_in_at_least_95_percent_of_1v1_games() {
     }
 }
 
+#[test]
+fn the_rules_bot_walks_each_lava_maze_to_the_gold() {
+    // What the host's `play --scenario lava_maze --agent rules` relies on (tests/tests/
+    // scenarios.rs): the bot in the seat reaches the gold within the time limit, from every
+    // start the default `route` start draws and from the narrow maze's spawn.
+    for (options, seeds) in [
+        (r#"{"scenario":"lava_maze"}"#, 0..20u64),
+        (r#"{"scenario":"lava_maze","start":"spawn"}"#, 0..3),
+        (
+            r#"{"scenario":"lava_maze","map":"21x21-lava-maze-narrow","start":"spawn"}"#,
+            0..3,
+        ),
+    ] {
+        for seed in seeds {
+            let cfg = format!(r#"{{"players":["rules"],"options":{options}}}"#);
+            let (winner, steps) = bots_only(&cfg, seed);
+            assert_eq!(
+                winner, 0,
+                "{options} seed {seed}: ended after {steps} steps"
+            );
+        }
+    }
+}
+
 /// An independent breadth-first search on the map's terrain kinds (not the engine's): the
 /// lava-free shortest walk from `(sx, sy)` to a tile next to gold, as a list of tiles.
 fn maze_route(map: &deeprts::Map, (sx, sy): (i32, i32)) -> Vec<(i32, i32)> {

@@ -1,6 +1,8 @@
 //! The game's config flags (docs/games.md §1.7) and the compatibility switches for the original's
 //! bugs (docs/games.md §6).
 
+use super::map::TileKind;
+
 /// Engine flags. [`GameConfig::original_defaults`] is the original's `Config::defaults()`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GameConfig {
@@ -131,9 +133,20 @@ impl GameConfig {
         self.tick_modifier.max(1)
     }
 
-    /// Ticks to leave a tile whose walk modifier is `halves / 2`, at least 1.
+    /// Ticks a walking unit waits on a tile whose walk modifier is `halves / 2` before it
+    /// steps on: `ceil(tickModifier × modifier)` (the original's `Walking::update` counts
+    /// `walking_timer` up while it is below `walking_interval × getWalkModifier()`), 0 for a
+    /// modifier of 0.
     pub fn walk_interval(&self, halves: u32) -> u32 {
-        (self.tick_modifier * halves).div_ceil(2).max(1)
+        (self.tick_modifier * halves).div_ceil(2)
+    }
+
+    /// Ticks from a walking unit's arrival on a tile of `kind` to its arrival on the next one:
+    /// its wait ([`GameConfig::walk_interval`]) and the tick of the step. On grass that is
+    /// `tickModifier + 1` (11 by default), on desert and lava `ceil(tickModifier / 2) + 1`, and
+    /// 1 on the spawn tile (modifier 0).
+    pub fn ticks_per_tile(&self, kind: TileKind) -> u32 {
+        self.walk_interval(kind.walk_halves()) + 1
     }
 
     /// Lava damage per tick on lava.

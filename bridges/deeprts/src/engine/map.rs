@@ -79,12 +79,15 @@ impl TileKind {
         matches!(self, TileKind::Grass | TileKind::Desert | TileKind::Lava)
     }
 
-    /// Ticks per tile are `tickModifier × walk_modifier` of the tile being left (§1.2); stored
-    /// as halves so the engine stays in integers (Desert and Lava 0.5, everything else 1.0).
+    /// The walk modifier of the tile being left (§1.2, [`super::GameConfig::walk_interval`]),
+    /// in halves so the engine stays in integers: the original's `tile_properties.json` gives
+    /// Grass 1.0, Desert and Lava 0.5, and every other kind 0 (a unit on its Spawn tile leaves
+    /// it without waiting).
     pub const fn walk_halves(self) -> u32 {
         match self {
+            TileKind::Grass => 2,
             TileKind::Desert | TileKind::Lava => 1,
-            _ => 2,
+            _ => 0,
         }
     }
 

@@ -61,7 +61,7 @@ pub struct Game {
     pub(crate) defeat_check: bool,
     /// Lava damage per tick, 0 when the map has no lava (the check is skipped then).
     lava_damage: i32,
-    /// Ticks to leave a tile, indexed by its walk modifier in halves (1 or 2).
+    /// Ticks a walking unit waits on a tile, indexed by its walk modifier in halves (0, 1, 2).
     pub(crate) walk_ticks: [u32; 3],
     next_uid: u32,
     ticks: u64,
@@ -106,7 +106,7 @@ impl Game {
             } else {
                 0
             },
-            walk_ticks: [0, config.walk_interval(1), config.walk_interval(2)],
+            walk_ticks: [0, 1, 2].map(|halves| config.walk_interval(halves)),
             defeat_check: true,
             config,
             next_uid: 0,

@@ -173,11 +173,7 @@ impl Game {
 
     /// Ticks a unit waits on a tile of `kind` before it steps on.
     fn walk_wait(&self, kind: TileKind) -> u32 {
-        match kind {
-            TileKind::Grass => self.walk_ticks[2],
-            TileKind::Desert | TileKind::Lava => self.walk_ticks[1],
-            _ => 0,
-        }
+        self.walk_ticks[kind.walk_halves() as usize]
     }
 
     pub(crate) fn update_walking(&mut self, slot: u16) {
