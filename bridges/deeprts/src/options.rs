@@ -64,7 +64,8 @@ pub const OPTIONS: &[OptionDef] = &[
     OptionDef::new(
         "actions",
         Kind::choice("16", &["16", "seed13"]),
-        "the action set: \"16\" or \"seed13\" (16 minus PreviousUnit, NextUnit, NoAction)",
+        "the action set: \"16\" or \"seed13\" (16 minus PreviousUnit, NextUnit, NoAction; a \
+         built or trained unit becomes the selection, as there is no other way to select it)",
     ),
     OptionDef::new(
         "planes",
@@ -302,6 +303,10 @@ pub fn settings(c: &Config) -> Result<Settings, BridgeError> {
         "seed13" => ActionSet::Seed13,
         _ => ActionSet::Full16,
     };
+    // The seed's 13 actions have no PreviousUnit / NextUnit, so the selection must follow what
+    // is built and trained, or an agent could never order a new unit. The 16 keep the
+    // original's rule (a created unit is never selected).
+    cfg.select_created_units = actions == ActionSet::Seed13;
     let planes = match o.str("planes") {
         "original" => PlaneLayout::Original,
         _ => PlaneLayout::OneHot,

@@ -157,6 +157,45 @@ fn seed13_falls_back_to_the_first_unit_when_nothing_is_selected() {
 }
 
 #[test]
+fn seed13_selects_each_created_unit_and_the_16_keep_the_originals_selection() {
+    use deeprts::engine::{Action, UnitKind};
+    // One versus one: instant Town Hall and building, so the hall trains in one tick.
+    for (set, follows) in [("seed13", true), ("16", false)] {
+        let mut p = pool(
+            &format!(r#"{{"players":["host","host"],"options":{{"actions":"{set}"}}}}"#),
+            1,
+        );
+        assert_eq!(p.bridge().settings().config.select_created_units, follows);
+        p.reset(&[0], &[0]).unwrap();
+        let set_actions = p.bridge().settings().actions.actions();
+        let train = set_actions
+            .iter()
+            .position(|&a| a == Action::Build0)
+            .unwrap() as i32;
+        let left = set_actions
+            .iter()
+            .position(|&a| a == Action::MoveLeft)
+            .unwrap() as i32;
+        // The free hall completes in the first tick.
+        p.step(&[0], &[left, left]).unwrap();
+        let g = p.bridge_mut().game_mut(0);
+        let hall = *g
+            .player(0)
+            .units
+            .iter()
+            .find(|&&s| g.unit(s).kind == UnitKind::TownHall)
+            .expect("the free Town Hall");
+        g.player_mut(0).selected = hall;
+        p.step(&[0], &[train, left]).unwrap();
+        let g = p.bridge().game(0);
+        let newest = *g.player(0).units.last().unwrap();
+        assert_eq!(g.unit(newest).kind, UnitKind::Peasant, "{set}: trained");
+        let want = if follows { newest } else { hall };
+        assert_eq!(g.player(0).selected, want, "{set}");
+    }
+}
+
+#[test]
 fn frame_skip_ticks_and_events_are_reported() {
     let mut p = pool(
         r#"{"options":{"scenario":"gold_collect","frame_skip":5}}"#,

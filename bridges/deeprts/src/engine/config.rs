@@ -36,8 +36,8 @@ pub struct GameConfig {
     /// Compatibility: the original's swapped MoveUpRight / MoveDownLeft (§1.3).
     pub compat_swapped_diagonals: bool,
     /// The unit a build or training order creates becomes its player's selection. The original
-    /// never does this (only its start Peasant is selected); the `seed13` action set, which has
-    /// no selection actions, may want it.
+    /// never does this (only its start Peasant is selected); the bridge turns it on for the
+    /// `seed13` action set, which has no selection actions (`options.rs`).
     pub select_created_units: bool,
     /// Compatibility: PreviousUnit from the first unit (or from no selection) takes unit
     /// `(2^64 − 1) mod n` — the original's `-1 % size()` in unsigned arithmetic — instead of
