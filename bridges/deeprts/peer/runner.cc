@@ -23,7 +23,6 @@
 
 #include <effolkronium/random.hpp>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include "Config.h"
 #include "Game.h"
@@ -99,8 +98,8 @@ int main(int argc, char **argv) {
     if (every_k <= 0) die("K must be positive");
     if (map.empty() || map[0] != '/') die(map + ": give the map as an absolute path");
     {
-        // The original's Map reads the tile size from tilesets[0]; bot-host's maps carry it
-        // only at the top level (as Tiled also writes it). A copy with it added is loaded.
+        // The original's Map reads the tile size from tilesets[0] and throws a bare
+        // nlohmann error without it; say which file and what is missing instead.
         std::ifstream in(map);
         if (!in) die(map + ": cannot open");
         nlohmann::json j;
@@ -111,13 +110,9 @@ int main(int argc, char **argv) {
         }
         if (!j.contains("tilesets") || !j["tilesets"].is_array() || j["tilesets"].empty())
             die(map + ": no tilesets[0]");
-        auto &ts = j["tilesets"][0];
-        if (!ts.contains("tilewidth") || !ts.contains("tileheight")) {
-            ts["tilewidth"] = j.value("tilewidth", 32);
-            ts["tileheight"] = j.value("tileheight", 32);
-            map = "/tmp/drts-peer-map-" + std::to_string(getpid()) + ".json";
-            std::ofstream(map) << j.dump();
-        }
+        const auto &ts = j["tilesets"][0];
+        if (!ts.contains("tilewidth") || !ts.contains("tileheight"))
+            die(map + ": tilesets[0] has no tilewidth/tileheight (the original's Map needs them)");
     }
 
     Config c = Config::defaults();
@@ -178,7 +173,6 @@ int main(int argc, char **argv) {
     }
 
     Game game(map, c);
-    if (map.rfind("/tmp/drts-peer-map-", 0) == 0) unlink(map.c_str());
     for (int i = 0; i < players; i++) game.addPlayer();
     if ((int)game.players.size() != players) die("the map has fewer spawn tiles than players");
     game.setMaxFPS(0);

@@ -47,6 +47,42 @@ fn built_in_maps_have_their_sizes_spawns_and_features() {
 }
 
 #[test]
+fn every_shipped_map_has_the_tile_size_in_its_first_tileset_and_loads() {
+    // The original's `Map` reads `tilesets[0].tilewidth` / `tileheight` (and throws without
+    // them), so the shipped files carry them there as well as at the top level; our loader
+    // accepts both, and what we write has both.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/deeprts/maps");
+    let mut files = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().and_then(|e| e.to_str()) != Some("json") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let j: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let ts = &j["tilesets"][0];
+        assert_eq!(
+            (ts["tilewidth"].as_i64(), ts["tileheight"].as_i64()),
+            (Some(32), Some(32)),
+            "{}",
+            path.display()
+        );
+        Map::parse_tiled(&path.display().to_string(), &text)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        files += 1;
+    }
+    assert_eq!(
+        files,
+        Map::builtin_names().len(),
+        "every built-in map is a file here"
+    );
+    let written: serde_json::Value =
+        serde_json::from_str(&builtin("10x10-2p").to_tiled_json()).unwrap();
+    assert_eq!(written["tilesets"][0]["tilewidth"], 32);
+    assert_eq!(written["tilesets"][0]["tileheight"], 32);
+}
+
+#[test]
 fn tiled_json_round_trips() {
     for name in Map::builtin_names() {
         let m = builtin(&name);

@@ -324,7 +324,9 @@ impl Map {
         self.tiles[(y * self.width + x) as usize]
     }
 
-    /// The map as Tiled JSON (gids from [`TileKind::gid`]), one data row per line.
+    /// The map as Tiled JSON (gids from [`TileKind::gid`]), one data row per line. The tile size
+    /// is written at the top level (Tiled) and in `tilesets[0]`, where the original's `Map`
+    /// reads it (it throws without it).
     pub fn to_tiled_json(&self) -> String {
         let rows: Vec<String> = self
             .tiles
@@ -341,7 +343,7 @@ impl Map {
              \"orientation\": \"orthogonal\", \"type\": \"map\",\n  \"layers\": [{{\n    \
              \"name\": \"terrain\", \"type\": \"tilelayer\", \"width\": {w}, \"height\": {h},\n    \
              \"data\": [\n      {data}\n    ]\n  }}],\n  \"tilesets\": [{{\"firstgid\": 1, \
-             \"name\": \"deeprts\"}}]\n}}\n",
+             \"name\": \"deeprts\", \"tilewidth\": 32, \"tileheight\": 32}}]\n}}\n",
             w = self.width,
             h = self.height,
             data = rows.join(",\n      ")
