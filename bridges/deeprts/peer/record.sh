@@ -28,7 +28,9 @@ record() {
 }
 
 record random_10x10_s2 10x10-2p 3000 50 2 random:1
+record random_10x10_s3 10x10-2p 3000 50 3 random:1
 record random_10x10_s4 10x10-2p 3000 50 4 random:1
+record random_15x15_s2 15x15-2p 3000 50 2 random:1
 record random_15x15_s5 15x15-2p 3000 50 5 random:1
 record random_lava_s6 15x15-2p-lava 3000 50 6 random:1
 record random_maze_s1 21x21-lava-maze-narrow 3000 50 1 random:1 players=1

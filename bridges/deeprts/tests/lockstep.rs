@@ -51,6 +51,18 @@ fn random_play_10x10_seed_2() {
     replay("random_10x10_s2");
 }
 
+/// Multi-tile walks (harvest and combat) whose path Jump Point Search plans differently from a
+/// breadth-first search (the first differences before `compat_jps_paths`, e.g. tick 689 here).
+#[test]
+fn random_play_10x10_seed_3() {
+    replay("random_10x10_s3");
+}
+
+#[test]
+fn random_play_15x15_seed_2() {
+    replay("random_15x15_s2");
+}
+
 #[test]
 fn random_play_10x10_seed_4() {
     replay("random_10x10_s4");

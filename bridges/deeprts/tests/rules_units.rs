@@ -5,7 +5,7 @@
 mod common;
 
 use common::*;
-use deeprts::engine::{Action, GameEvent, NONE, UnitKind, UnitState};
+use deeprts::engine::{Action, GameConfig, GameEvent, NONE, UnitKind, UnitState};
 
 #[test]
 fn a_move_takes_tick_modifier_plus_one_ticks_per_grass_tile() {
@@ -288,4 +288,50 @@ fn the_defeat_rule_counts_halls_with_gold_barracks_with_gold_and_mobile_units() 
     let before = g.ticks();
     ticks(&mut g, 5);
     assert_eq!(g.ticks(), before, "a terminal game does not tick");
+}
+
+#[test]
+fn walks_take_a_shortest_path_and_the_originals_jump_point_search_is_a_compat_switch() {
+    use deeprts::engine::PathFinder;
+    // The Peasant stands on (1, 1); the walk goes to (3, 4).
+    let rows = [
+        "#######", "#P....#", "#.#...#", "#.....#", "#.#...#", "#######",
+    ];
+    let g = game(&rows, 1, |c| *c = c.clone().with_original_bugs());
+    let t = g.terrain();
+    let xy = |path: &[u16]| path.iter().map(|&i| t.xy(i)).collect::<Vec<_>>();
+    let (start, end) = (t.idx(1, 1), t.idx(3, 4));
+    let mut finder = PathFinder::new(t.len());
+    let mut path = [0u16; 8];
+    let bfs = finder
+        .search_walk(t, start, |i| t.walkable(i), |_, _, i| i == end, &mut path)
+        .unwrap();
+    assert_eq!(
+        xy(&path[..bfs.steps]),
+        [(1, 2), (2, 3), (3, 4)],
+        "breadth-first: a shortest path, 3 steps"
+    );
+    // `util/JPS.h` as `Walking::init` calls it: the greedy try fails (the start tile is
+    // occupied); the search costs a diagonal 1 (Chebyshev) but estimates the rest by Manhattan
+    // distance, which overestimates, so it settles on a path one step longer.
+    let jps = finder
+        .jps_walk(t, start, end, |i| t.walkable(i), &mut path)
+        .unwrap();
+    assert_eq!(
+        xy(&path[..jps.steps]),
+        [(2, 1), (3, 2), (3, 3), (3, 4)],
+        "Jump Point Search: 4 steps"
+    );
+    // Along a free row the greedy try walks straight.
+    let end = t.idx(5, 1);
+    let jps = finder
+        .jps_walk(t, start, end, |i| t.walkable(i), &mut path)
+        .unwrap();
+    assert_eq!(xy(&path[..jps.steps]), [(2, 1), (3, 1), (4, 1), (5, 1)]);
+    assert!(
+        GameConfig::original_defaults()
+            .with_original_bugs()
+            .compat_jps_paths
+    );
+    assert!(!GameConfig::original_defaults().compat_jps_paths);
 }

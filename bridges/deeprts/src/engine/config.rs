@@ -70,6 +70,11 @@ pub struct GameConfig {
     /// `setDepleted`): Spawn becomes Grass (walkable), Water becomes Desert (walkable, fast),
     /// Desert becomes Grass.
     pub compat_zero_resource_tiles_deplete: bool,
+    /// Compatibility: walks plan their path with the original's Jump Point Search
+    /// (`util/JPS.h`: step cost `max(|dx|, |dy|)`, a Manhattan estimate, which overestimates,
+    /// a greedy straight try first), which among equally short paths picks other tiles than a
+    /// breadth-first search and is not always shortest; by default a walk takes a shortest path.
+    pub compat_jps_paths: bool,
 }
 
 impl GameConfig {
@@ -104,6 +109,7 @@ impl GameConfig {
             compat_orders_keep_queue: false,
             compat_stale_walk_steps: false,
             compat_zero_resource_tiles_deplete: false,
+            compat_jps_paths: false,
         }
     }
 
@@ -120,6 +126,7 @@ impl GameConfig {
         self.compat_orders_keep_queue = true;
         self.compat_stale_walk_steps = true;
         self.compat_zero_resource_tiles_deplete = true;
+        self.compat_jps_paths = true;
         self
     }
 

@@ -147,19 +147,25 @@ impl Game {
             path,
             terrain,
             units,
+            config,
             ..
         } = self;
         let u = &mut units[slot as usize];
         let start = terrain.idx(u.x as i32, u.y as i32);
         let w = terrain.width;
         let t = &*terrain;
-        let found = path.search_walk(
-            t,
-            start,
-            |i| t.walkable(i),
-            |x, y, _| goal.reached(x, y, w),
-            &mut u.path,
-        );
+        let found = match goal {
+            Goal::Tile(end) if config.compat_jps_paths => {
+                path.jps_walk(t, start, end, |i| t.walkable(i), &mut u.path)
+            }
+            _ => path.search_walk(
+                t,
+                start,
+                |i| t.walkable(i),
+                |x, y, _| goal.reached(x, y, w),
+                &mut u.path,
+            ),
+        };
         match found {
             Some(f) if f.steps > 0 => {
                 u.path_len = f.written as u8;
