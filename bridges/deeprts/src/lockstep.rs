@@ -237,6 +237,18 @@ pub fn print_state(g: &Game, out: &mut String) {
 pub fn run(setup: &Setup) -> Result<String, String> {
     let mut g = Game::new(&setup.map, setup.config.clone(), setup.players, setup.seed)?;
     g.use_peer_rolls(Some(setup.seed));
+    if setup.config.instant_town_hall {
+        // The peer's players are set up while `Game::addPlayer` constructs them: the Peasant
+        // that goes into its free Town Hall keeps the selection there, because
+        // `Unit::despawn` clears the selections of the players already in `Game::players`
+        // only (a later `Game::reset` clears it). The engine starts as after a reset; this
+        // puts the peer's start back.
+        for p in 0..setup.players {
+            if let Some(&first) = g.player(p).units.first() {
+                g.player_mut(p).selected = first;
+            }
+        }
+    }
     let mut actions = PeerRolls::new(setup.seed ^ ACTION_SALT);
     let mut out = String::new();
     let _ = writeln!(

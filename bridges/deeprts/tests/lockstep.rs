@@ -93,6 +93,23 @@ fn random_play_every_10_ticks_15x15_seed_3() {
     replay("every10_15x15_s3");
 }
 
+/// one_v_one's flags: the free Town Hall (paid in the original), its selection, training.
+#[test]
+fn one_v_one_flags_10x10_seed_1() {
+    replay("one_v_one_flags_10x10_s1");
+}
+
+#[test]
+fn one_v_one_flags_every_10_ticks_15x15_seed_3() {
+    replay("one_v_one_flags_15x15_s3");
+}
+
+/// Barracks, Footmen and Archers (5000 gold and lumber).
+#[test]
+fn rich_10x10_seed_3() {
+    replay("rich_10x10_s3");
+}
+
 #[test]
 fn scripted_15x15() {
     replay("scripted_15x15");

@@ -329,3 +329,21 @@ fn training_spawns_next_to_the_building_and_the_selection_stays() {
     let hall_u = g.unit(hall);
     assert_eq!(g.unit(new).distance_to_unit(hall_u), 1, "next to the hall");
 }
+
+#[test]
+fn the_instant_town_hall_is_free_and_the_originals_payment_is_a_compat_switch() {
+    // `Player::spawnPlayer` builds it with `Unit::build(0, ignoreCost = true)`, which skips
+    // the affordability check but still removes 500 gold and 250 lumber.
+    for (paid, want) in [(false, (1500, 750)), (true, (1000, 500))] {
+        let g = game(&OPEN, 1, |c| {
+            c.instant_town_hall = true;
+            c.compat_instant_town_hall_paid = paid;
+        });
+        assert_eq!(g.player(0).count(UnitKind::TownHall), 1);
+        assert_eq!(
+            (g.player(0).gold, g.player(0).lumber),
+            want,
+            "paid = {paid}"
+        );
+    }
+}

@@ -75,6 +75,10 @@ pub struct GameConfig {
     /// a greedy straight try first), which among equally short paths picks other tiles than a
     /// breadth-first search and is not always shortest; by default a walk takes a shortest path.
     pub compat_jps_paths: bool,
+    /// Compatibility: the free Town Hall of `instant_town_hall` is paid (500 gold, 250
+    /// lumber): the original's `Unit::build(idx, ignoreCost)` skips only the check that the
+    /// player can afford it, not the payment.
+    pub compat_instant_town_hall_paid: bool,
 }
 
 impl GameConfig {
@@ -110,6 +114,7 @@ impl GameConfig {
             compat_stale_walk_steps: false,
             compat_zero_resource_tiles_deplete: false,
             compat_jps_paths: false,
+            compat_instant_town_hall_paid: false,
         }
     }
 
@@ -127,6 +132,7 @@ impl GameConfig {
         self.compat_stale_walk_steps = true;
         self.compat_zero_resource_tiles_deplete = true;
         self.compat_jps_paths = true;
+        self.compat_instant_town_hall_paid = true;
         self
     }
 

@@ -111,7 +111,7 @@ impl Game {
         b.build_duration = duration;
         b.build_anchor = anchor;
         let p = &mut self.players[owner];
-        if !ignore_cost {
+        if !ignore_cost || self.config.compat_instant_town_hall_paid {
             p.gold -= s.gold;
             p.lumber -= s.lumber;
             p.stone -= s.stone;
