@@ -40,5 +40,6 @@ record scripted_15x15 15x15-2p 540 10 1 script
 # one_v_one's flags (instant Town Hall, Barracks, Archer, 1000 of each resource)
 record one_v_one_flags_10x10_s1 10x10-2p 3000 50 1 random:1 barracks=1 archer=1 instant_town_hall=1 start_gold=1000 start_lumber=1000 start_stone=1000
 record one_v_one_flags_15x15_s3 15x15-2p 3000 50 3 random:10 barracks=1 archer=1 instant_town_hall=1 start_gold=1000 start_lumber=1000 start_stone=1000
+record one_v_one_flags_10x10_s74 10x10-2p 3000 50 74 random:10 barracks=1 archer=1 instant_town_hall=1 start_gold=1000 start_lumber=1000 start_stone=1000
 # rich enough for Barracks, Footmen and Archers
 record rich_10x10_s3 10x10-2p 3000 50 3 random:1 barracks=1 archer=1 start_gold=5000 start_lumber=5000

@@ -104,6 +104,13 @@ fn one_v_one_flags_every_10_ticks_15x15_seed_3() {
     replay("one_v_one_flags_15x15_s3");
 }
 
+/// A worker whose harvest walks are cut short by moves piles up more than eight queued
+/// Harvesting states, which the original keeps (the last difference of the sweeps, tick 1732).
+#[test]
+fn one_v_one_flags_every_10_ticks_10x10_seed_74() {
+    replay("one_v_one_flags_10x10_s74");
+}
+
 /// Barracks, Footmen and Archers (5000 gold and lumber).
 #[test]
 fn rich_10x10_seed_3() {

@@ -34,23 +34,37 @@ impl Game {
     pub(crate) fn pop_state(&mut self, slot: u16) {
         self.end_state(slot);
         let u = &mut self.units[slot as usize];
-        u.state = if u.queue_len > 0 {
-            u.queue_len -= 1;
-            u.queue[u.queue_len as usize]
-        } else {
-            UnitState::Idle
+        u.state = match u.queue_len.checked_sub(1) {
+            Some(top) => {
+                let run = &mut u.queue[top as usize];
+                run.1 -= 1;
+                let state = run.0;
+                if run.1 == 0 {
+                    u.queue_len = top;
+                }
+                state
+            }
+            None => UnitState::Idle,
         };
     }
 
     /// Queue `state` to resume after the current one.
     pub(crate) fn enqueue(&mut self, slot: u16, state: UnitState) {
         let u = &mut self.units[slot as usize];
+        if let Some(top) = u.queue_len.checked_sub(1) {
+            let run = &mut u.queue[top as usize];
+            if run.0 == state && run.1 < u16::MAX {
+                run.1 += 1;
+                return;
+            }
+        }
         if (u.queue_len as usize) == QUEUE_CAP {
-            // Never reached in play; drop the oldest rather than grow.
+            // Eight runs of different states are not reached in play; drop the oldest run
+            // rather than grow.
             u.queue.copy_within(1.., 0);
             u.queue_len -= 1;
         }
-        u.queue[u.queue_len as usize] = state;
+        u.queue[u.queue_len as usize] = (state, 1);
         u.queue_len += 1;
     }
 

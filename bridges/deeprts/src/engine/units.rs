@@ -196,7 +196,9 @@ pub const NONE: u16 = u16::MAX;
 /// Steps of a walking path kept per unit; longer paths are re-planned when these run out.
 pub const PATH_CAP: usize = 64;
 
-/// States a unit can have queued behind the current one (the original's `stateList`).
+/// Runs of equal states a unit can have queued behind the current one (the original's
+/// `stateList`, stored run-length: with `compat_orders_keep_queue` a worker whose harvest walks
+/// are cut short by moves piles up many Harvesting entries, which the original keeps).
 pub const QUEUE_CAP: usize = 8;
 
 /// What a walk is heading for; re-planning uses it when a long path was cut at [`PATH_CAP`].
@@ -265,8 +267,9 @@ pub struct Unit {
     /// A building supplies food only once it is complete.
     pub(crate) supplying: bool,
     /// States queued behind the current one, the last resumed first (the original's
-    /// `stateList`): a walk that ends resumes the harvest or combat that started it.
-    pub(crate) queue: [UnitState; QUEUE_CAP],
+    /// `stateList`): a walk that ends resumes the harvest or combat that started it. Stored as
+    /// runs (state, how many), `queue_len` runs in use.
+    pub(crate) queue: [(UnitState, u16); QUEUE_CAP],
     pub(crate) queue_len: u8,
 
     /// Ticks waited on the current tile; kept across walks, as the original keeps it.
@@ -313,7 +316,7 @@ impl Unit {
             hp: kind.stats().hp,
             carry: [0; 3],
             supplying: false,
-            queue: [UnitState::Idle; QUEUE_CAP],
+            queue: [(UnitState::Idle, 0); QUEUE_CAP],
             queue_len: 0,
             walk_timer: 0,
             walk_goal: NONE,
