@@ -10,7 +10,7 @@
 use bot_host_sdk::options::{Kind, OptionDef, Options};
 use bot_host_sdk::{BridgeError, Config};
 
-use crate::engine::{ActionSet, GameConfig, Map};
+use crate::engine::{ActionSet, GameConfig, Map, TileKind};
 use crate::observation::PlaneLayout;
 use crate::scenario::{
     CostKind, RewardKind, Routes, ScenarioKind, ScenarioRules, StartKind, TIME_LIMIT_ROUTES,
@@ -38,7 +38,8 @@ pub const OPTIONS: &[OptionDef] = &[
             min: 1,
             max: 10_000,
         },
-        "ticks per env step (default 1; lava_maze: tick_modifier)",
+        "ticks per env step (default 1; lava_maze: tick_modifier + 1, the ticks of one grass \
+         tile)",
     ),
     OptionDef::new(
         "max_steps",
@@ -63,7 +64,8 @@ pub const OPTIONS: &[OptionDef] = &[
     OptionDef::new(
         "actions",
         Kind::choice("16", &["16", "seed13"]),
-        "the action set: \"16\" or \"seed13\" (16 minus PreviousUnit, NextUnit, NoAction)",
+        "the action set: \"16\" or \"seed13\" (16 minus PreviousUnit, NextUnit, NoAction; a \
+         built or trained unit becomes the selection, as there is no other way to select it)",
     ),
     OptionDef::new(
         "planes",
@@ -277,7 +279,8 @@ pub fn settings(c: &Config) -> Result<Settings, BridgeError> {
         )));
     }
     let default_skip = match kind {
-        ScenarioKind::LavaMaze => cfg.tick_modifier as i64,
+        // One step walks one grass tile: the ticks from arriving on it to arriving on the next.
+        ScenarioKind::LavaMaze => cfg.ticks_per_tile(TileKind::Grass) as i64,
         _ => 1,
     };
     let frame_skip = o.opt_int("frame_skip").unwrap_or(default_skip) as u32;
@@ -300,6 +303,10 @@ pub fn settings(c: &Config) -> Result<Settings, BridgeError> {
         "seed13" => ActionSet::Seed13,
         _ => ActionSet::Full16,
     };
+    // The seed's 13 actions have no PreviousUnit / NextUnit, so the selection must follow what
+    // is built and trained, or an agent could never order a new unit. The 16 keep the
+    // original's rule (a created unit is never selected).
+    cfg.select_created_units = actions == ActionSet::Seed13;
     let planes = match o.str("planes") {
         "original" => PlaneLayout::Original,
         _ => PlaneLayout::OneHot,
@@ -385,11 +392,21 @@ mod tests {
             (ActionSet::Full16, PlaneLayout::OneHot)
         );
         let s = parse(r#"{"scenario": "lava_maze"}"#).unwrap();
-        assert_eq!(s.frame_skip, 10, "lava_maze: frame_skip = tick_modifier");
+        assert_eq!(
+            s.frame_skip, 11,
+            "lava_maze: frame_skip = tick_modifier + 1"
+        );
         assert_eq!(s.config.tile_damage_modifier, 100.0);
         assert_eq!(s.rules.cost, CostKind::Lava);
-        assert_eq!((s.rules.start, s.rules.lava_reward), (StartKind::Route, -10.0));
-        assert_eq!(s.max_steps, 4 * s.rules.optimal_route, "the spawn's time limit");
+        assert_eq!(
+            (s.rules.start, s.rules.lava_reward),
+            (StartKind::Route, -10.0)
+        );
+        assert_eq!(
+            s.max_steps,
+            4 * s.rules.optimal_route,
+            "the spawn's time limit"
+        );
         assert!(s.max_steps_from_route);
         let s =
             parse(r#"{"scenario": "gold_collect", "barracks": true, "start_gold": 7}"#).unwrap();

@@ -79,12 +79,15 @@ impl TileKind {
         matches!(self, TileKind::Grass | TileKind::Desert | TileKind::Lava)
     }
 
-    /// Ticks per tile are `tickModifier × walk_modifier` of the tile being left (§1.2); stored
-    /// as halves so the engine stays in integers (Desert and Lava 0.5, everything else 1.0).
+    /// The walk modifier of the tile being left (§1.2, [`super::GameConfig::walk_interval`]),
+    /// in halves so the engine stays in integers: the original's `tile_properties.json` gives
+    /// Grass 1.0, Desert and Lava 0.5, and every other kind 0 (a unit on its Spawn tile leaves
+    /// it without waiting).
     pub const fn walk_halves(self) -> u32 {
         match self {
+            TileKind::Grass => 2,
             TileKind::Desert | TileKind::Lava => 1,
-            _ => 2,
+            _ => 0,
         }
     }
 
@@ -321,7 +324,9 @@ impl Map {
         self.tiles[(y * self.width + x) as usize]
     }
 
-    /// The map as Tiled JSON (gids from [`TileKind::gid`]), one data row per line.
+    /// The map as Tiled JSON (gids from [`TileKind::gid`]), one data row per line. The tile size
+    /// is written at the top level (Tiled) and in `tilesets[0]`, where the original's `Map`
+    /// reads it (it throws without it).
     pub fn to_tiled_json(&self) -> String {
         let rows: Vec<String> = self
             .tiles
@@ -338,7 +343,7 @@ impl Map {
              \"orientation\": \"orthogonal\", \"type\": \"map\",\n  \"layers\": [{{\n    \
              \"name\": \"terrain\", \"type\": \"tilelayer\", \"width\": {w}, \"height\": {h},\n    \
              \"data\": [\n      {data}\n    ]\n  }}],\n  \"tilesets\": [{{\"firstgid\": 1, \
-             \"name\": \"deeprts\"}}]\n}}\n",
+             \"name\": \"deeprts\", \"tilewidth\": 32, \"tileheight\": 32}}]\n}}\n",
             w = self.width,
             h = self.height,
             data = rows.join(",\n      ")
