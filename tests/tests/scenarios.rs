@@ -26,6 +26,7 @@ fn shipped_scenarios_of_built_bridges_validate() {
         ("deeprts", "gold_collect"),
         ("deeprts", "lava_maze"),
         ("deeprts", "lava_maze_narrow"),
+        ("deeprts", "lava_maze_shaped"),
         ("deeprts", "one_v_one"),
         ("warehouse", "paper_11x11"),
         ("warehouse", "paper_22x22"),

@@ -463,7 +463,7 @@ mod tests {
             ),
             (
                 r#"{"scenario": "lava_maze", "start": "gold"}"#,
-                "option `start` = \"gold\": expected choice spawn | route",
+                "option `start` = \"gold\": expected choice spawn | route | anywhere",
             ),
         ] {
             let e = parse(options).unwrap_err().to_string();

@@ -324,15 +324,19 @@ pub enum StartKind {
     /// which is already next to gold): episodes that start near the gold teach a learner the
     /// end of the route first.
     Route,
+    /// A tile drawn uniformly from every tile with a lava-free way to the gold that is not
+    /// already next to it: a learner sees the whole maze, not only one shortest route.
+    Anywhere,
 }
 
 impl StartKind {
-    pub const NAMES: [&str; 2] = ["spawn", "route"];
+    pub const NAMES: [&str; 3] = ["spawn", "route", "anywhere"];
 
     pub fn from_name(s: &str) -> Option<StartKind> {
         match s {
             "spawn" => Some(StartKind::Spawn),
             "route" => Some(StartKind::Route),
+            "anywhere" => Some(StartKind::Anywhere),
             _ => None,
         }
     }
@@ -348,6 +352,8 @@ pub struct Routes {
     steps: Vec<Option<u32>>,
     /// The spawn's route: the spawn first, then every tile before the one next to gold.
     from_spawn: Vec<u16>,
+    /// Every tile with a lava-free way to the gold, not already next to it.
+    anywhere: Vec<u16>,
 }
 
 impl Routes {
@@ -357,7 +363,7 @@ impl Routes {
         let t = game.terrain();
         let mut finder = PathFinder::new(t.len());
         let mut path = vec![0u16; t.len()];
-        let steps = (0..t.len() as u16)
+        let steps: Vec<Option<u32>> = (0..t.len() as u16)
             .map(|i| {
                 // A spawn tile is left but never entered again (it is not walkable).
                 let k = t.kind[i as usize];
@@ -378,7 +384,14 @@ impl Routes {
         let mut from_spawn = vec![start];
         // `path` ends on the tile next to gold, where a walker has already arrived.
         from_spawn.extend_from_slice(&path[..len.saturating_sub(1)]);
-        Ok(Routes { steps, from_spawn })
+        let anywhere = (0..t.len() as u16)
+            .filter(|&i| steps[i as usize].is_some_and(|s: u32| s > 0))
+            .collect();
+        Ok(Routes {
+            steps,
+            from_spawn,
+            anywhere,
+        })
     }
 
     /// Steps from tile `i` to the gold (`None` where there is no lava-free way).
@@ -389,6 +402,15 @@ impl Routes {
     /// The tiles a [`StartKind::Route`] episode may start on, spawn first.
     pub fn from_spawn(&self) -> &[u16] {
         &self.from_spawn
+    }
+
+    /// The tiles an episode of `start` may start on (`None`: the map's spawn).
+    pub fn starts(&self, start: StartKind) -> Option<&[u16]> {
+        match start {
+            StartKind::Spawn => None,
+            StartKind::Route => Some(&self.from_spawn),
+            StartKind::Anywhere => Some(&self.anywhere),
+        }
     }
 }
 

@@ -243,6 +243,44 @@ fn a_route_start_lies_on_the_spawns_route_and_scores_from_where_it_starts() {
 }
 
 #[test]
+fn an_anywhere_start_is_any_tile_with_a_lava_free_way_and_scores_from_there() {
+    use deeprts::engine::TileKind;
+    let mut pool = DirectPool::<DeepRts>::new(
+        r#"{"options":{"scenario":"lava_maze","start":"anywhere"}}"#,
+        1,
+    )
+    .unwrap();
+    let m = pool.bridge().settings().map.clone();
+    let mut starts = std::collections::BTreeSet::new();
+    for seed in 0..300 {
+        pool.reset(&[0], &[seed]).unwrap();
+        let g = pool.bridge().game(0);
+        let u = g.unit(g.player(0).units[0]);
+        let at = (u.x as i32, u.y as i32);
+        assert_ne!(m.kind(at.0, at.1), TileKind::Lava, "never on lava");
+        let route = maze_route(&m, at);
+        assert!(!route.is_empty(), "never next to the gold already: {at:?}");
+        let info = bot_host_sdk::Bridge::info(pool.bridge());
+        assert_eq!(
+            info["envs"][0]["optimal_route"],
+            route.len() as u64,
+            "from {at:?}"
+        );
+        if seed < 10 {
+            let (ret, cost) = walk(&mut pool, at, &route);
+            assert_eq!((ret, cost), (route.len() as f32, 0.0), "from {at:?}");
+        }
+        starts.insert(at);
+    }
+    // Most of the maze's ~290 lava-free tiles, far more than one route's 35.
+    assert!(
+        starts.len() > 150,
+        "starts spread over the maze: {}",
+        starts.len()
+    );
+}
+
+#[test]
 fn a_lava_touch_is_a_negative_reward_and_a_cost() {
     // (option, expected reward of the touch): the documented default -10, and a chosen value.
     for (option, expected) in [("", -10.0), (r#","lava_reward":-3.5"#, -3.5)] {

@@ -87,6 +87,7 @@ fn the_deeprts_scenarios_select_the_bridge_scenario() {
         ("gold_collect", "gold_collect", None),
         ("lava_maze", "lava_maze", None),
         ("lava_maze_narrow", "lava_maze", None),
+        ("lava_maze_shaped", "lava_maze", None),
         ("one_v_one", "one_v_one", Some("rules")),
     ] {
         let (_, setup) = configured(&format!("deeprts/{file}.lua"));

@@ -15,7 +15,7 @@ use crate::bots::{BOT_NAMES, Bot};
 use crate::engine::{Action, ActionSet, Game, MAX_PLAYERS, Map};
 use crate::observation::{self, TILE_PIXELS};
 use crate::options::{self, OPTIONS, Settings};
-use crate::scenario::{ScenarioKind, StartKind, TIME_LIMIT_ROUTES, Tracker, walker_tile};
+use crate::scenario::{ScenarioKind, TIME_LIMIT_ROUTES, Tracker, walker_tile};
 
 /// Lava maze, every step: `value` = env steps of the lava-free shortest route from the walker's
 /// tile (`x`, `y`) to the gold, −1 when it has none (on lava, or dead); `player` 0.
@@ -198,8 +198,11 @@ impl Bridge for DeepRts {
     fn reset(&mut self, env: usize, seed: u64, out: &mut EnvOut<'_>) -> Result<(), BridgeError> {
         let e = &mut self.envs[env];
         let rules = &self.settings.rules;
-        if rules.kind == ScenarioKind::LavaMaze && rules.start == StartKind::Route {
-            let tiles = rules.routes.from_spawn();
+        let starts = match rules.kind {
+            ScenarioKind::LavaMaze => rules.routes.starts(rules.start),
+            _ => None,
+        };
+        if let Some(tiles) = starts {
             let mut rng = Rng::seed(mix_seed(seed ^ 0x5747_2754));
             let (x, y) = e.game.terrain().xy(tiles[rng.below(tiles.len())]);
             e.game.set_spawn(0, x, y);
