@@ -1,6 +1,6 @@
 //! Combat (docs/games.md §1.2): chase until in range, hit every `tickModifier` ticks with the HEAD
 //! damage formula, and an idle victim retaliates. Lava damage goes through the same
-//! [`Game::apply_damage`].
+//! `Game::apply_damage`.
 
 use super::Game;
 use super::events::GameEvent;
