@@ -16,8 +16,8 @@ mode=${5:?mode}
 out=${6:-/tmp/drts/compare}
 shift 6 || shift $#
 mkdir -p "$out"
-ours=${LOCKSTEP:-${CARGO_TARGET_DIR:-target}/release/examples/lockstep}
-[ -x "$ours" ] || { echo "compare.sh: $ours missing: cargo build --release -p deeprts --example lockstep" >&2; exit 2; }
+ours=${LOCKSTEP:-${CARGO_TARGET_DIR:-target}/release/examples/deeprts_lockstep}
+[ -x "$ours" ] || { echo "compare.sh: $ours missing: cargo build --release -p deeprts --example deeprts_lockstep" >&2; exit 2; }
 for map in ${MAPS:-10x10-2p 15x15-2p 15x15-2p-lava 21x21-lava-maze 21x21-lava-maze-narrow}; do
     players=2
     case $map in 21x21-lava-maze*) players=1 ;; esac

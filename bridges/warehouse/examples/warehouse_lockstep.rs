@@ -1,5 +1,5 @@
 //! Replay traces recorded from the Python original against the engine:
-//! `cargo run --release -p warehouse --example lockstep -- FILE...` prints
+//! `cargo run --release -p warehouse --example warehouse_lockstep -- FILE...` prints
 //! `episodes N ticks T differences D` and then the first differences; exit status 1 when
 //! there is any (2 on a bad file or no file).
 

@@ -1,7 +1,7 @@
 //! Prints bot-host's trace of one lockstep game, in the format of the original's peer runner
 //! (`bridges/deeprts/peer/`), with the same arguments:
 //!
-//! `cargo run --release -p deeprts --example lockstep -- MAP TICKS K SEED MODE [key=value ...]`
+//! `cargo run --release -p deeprts --example deeprts_lockstep -- MAP TICKS K SEED MODE [key=value ...]`
 //!
 //! With `--compare PEER_TRACE` first, it prints nothing but the first differing line, if any,
 //! and exits 1 when there is one.
