@@ -1,5 +1,5 @@
 //! The Deep Warehouse engine: plain Rust, no SDK types, faithful to `cair/deep-warehouse`
-//! (the rules are `/work/shared/specs/warehouse.md`, cited here as §n).
+//! (the rules are `docs/warehouse.md`, cited here as §n).
 //!
 //! A [`World`] is one warehouse: a W x H grid (x the column, y the row, row 0 at the top; walls
 //! only outside the border), taxis that occupy one cell each, delivery points and one order per
