@@ -443,21 +443,3 @@ fn route(
     }
     Some((steps, found.steps))
 }
-
-/// The lava maze's optimal route in env steps: the lava-free shortest walk from spawn 0 to a
-/// tile next to gold, each tile costing `ceil(GameConfig::ticks_per_tile / frame_skip)` steps.
-pub fn optimal_route(map: &Map, config: &GameConfig, frame_skip: u32) -> Result<u64, String> {
-    let game = Game::new(map, config.clone(), 1, 0)?;
-    let t = game.terrain();
-    let (sx, sy) = map.spawns[0];
-    let mut path = vec![0u16; t.len()];
-    let mut finder = PathFinder::new(t.len());
-    route(t, config, frame_skip, &mut finder, t.idx(sx, sy), &mut path)
-        .map(|(steps, _)| steps)
-        .ok_or_else(|| {
-            format!(
-                "{}: no lava-free route from the spawn tile ({sx}, {sy}) to a tile next to gold",
-                map.name
-            )
-        })
-}
