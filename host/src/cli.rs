@@ -78,7 +78,7 @@ pub struct TrainArgs {
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     pub steps: u64,
 
-    /// The run's folder: checkpoints, final.safetensors, metrics.csv, summary.json.
+    /// The run's folder: checkpoints, final.safetensors, metrics.csv, curves.svg, summary.json.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
 

@@ -46,7 +46,12 @@ fn a_short_ppo_run_writes_its_folder_and_its_checkpoint_plays() {
         ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
-    for f in ["final.safetensors", "metrics.csv", "summary.json"] {
+    for f in [
+        "final.safetensors",
+        "metrics.csv",
+        "curves.svg",
+        "summary.json",
+    ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
     let metrics = std::fs::read_to_string(out.join("metrics.csv")).unwrap();

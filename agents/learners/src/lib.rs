@@ -39,7 +39,8 @@
 //! A run's folder holds `checkpoint-<env_steps>.safetensors`, `final.safetensors`,
 //! `metrics.csv` (one row per evaluation: `env_steps, wall_s, steps_per_s, updates, episodes,
 //! mean_return, win_rate, mean_cost, cumulative_cost, cost_rate, safety_violations_per_10k,
-//! cpu_s, kwh, kg_co2eq`, then the algorithm's own diagnostics) and `summary.json` (the last
+//! cpu_s, kwh, kg_co2eq`, then the algorithm's own diagnostics), `curves.svg` (its charts,
+//! redrawn with every row by `bot_host_plots`) and `summary.json` (the last
 //! row, `energy_method` and `carbon_intensity`, the algorithm, its hyperparameters, the spec).
 //! Every file is written atomically. The safety figures are those of the seed paper (the
 //! absolute negative episode returns per 10 000 env steps) and of Safety Gym (episodic cost

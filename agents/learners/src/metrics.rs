@@ -1,5 +1,6 @@
 //! metrics.csv: one row per evaluation (the run's figures, then the algorithm's diagnostics),
-//! kept in memory and rewritten atomically at every row, so the file is always whole.
+//! kept in memory and rewritten atomically at every row, so the file is always whole; and
+//! curves.svg, its charts (`bot_host_plots::training_curves`), redrawn with every row.
 
 use std::path::{Path, PathBuf};
 
@@ -8,9 +9,10 @@ use bot_host_nn::checkpoint::write_atomic;
 use crate::LearnError;
 use crate::run::Progress;
 
-/// metrics.csv, kept in memory and rewritten atomically at every row.
+/// metrics.csv, kept in memory and rewritten atomically at every row, with curves.svg.
 pub(crate) struct Metrics {
     path: PathBuf,
+    curves: PathBuf,
     lines: Vec<String>,
 }
 
@@ -53,7 +55,12 @@ impl Metrics {
                     .map(str::to_owned),
             );
         }
-        let m = Metrics { path, lines };
+        let curves = dir.join("curves.svg");
+        let m = Metrics {
+            path,
+            curves,
+            lines,
+        };
         m.write()?;
         Ok(m)
     }
@@ -90,6 +97,9 @@ impl Metrics {
     fn write(&self) -> Result<(), LearnError> {
         let mut text = self.lines.join("\n");
         text.push('\n');
-        Ok(write_atomic(&self.path, text.as_bytes())?)
+        write_atomic(&self.path, text.as_bytes())?;
+        let svg = bot_host_plots::training_curves(&text)
+            .map_err(|e| LearnError::run(&self.path, e.to_string()))?;
+        Ok(write_atomic(&self.curves, svg.as_bytes())?)
     }
 }

@@ -57,8 +57,8 @@ fn cfg_for(algo: &dyn Algorithm, steps: u64) -> TrainConfig {
 }
 
 /// Protects the folder layout the CLI documents: periodic checkpoints, final.safetensors,
-/// metrics.csv with the required columns, summary.json with the algorithm and its
-/// hyperparameters.
+/// metrics.csv with the required columns, curves.svg drawn from the last of its rows,
+/// summary.json with the algorithm and its hyperparameters.
 #[test]
 fn a_run_writes_checkpoints_metrics_and_summary() {
     let _serial = serial();
@@ -95,6 +95,8 @@ fn a_run_writes_checkpoints_metrics_and_summary() {
         .map(|l| l.split(',').next().unwrap().parse().unwrap())
         .collect();
     assert_eq!(steps, vec![128, 256, 384, 512]);
+    let curves = std::fs::read_to_string(dir.join("curves.svg")).unwrap();
+    assert_eq!(curves, bot_host_plots::training_curves(&csv).unwrap());
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["algorithm"], "ppo");
