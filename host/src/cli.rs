@@ -49,6 +49,9 @@ pub enum Command {
     Train(TrainArgs),
     /// Serve an agent to an outside game engine (microRTS: the TCP server its SocketAI joins).
     Serve(ServeArgs),
+    /// Re-simulate replay files (from `play --record`) and verify that every slot plays what
+    /// it played and the game ends where it ended.
+    Replay(ReplayArgs),
 }
 
 #[derive(Debug, Clone, Args)]
@@ -309,6 +312,26 @@ pub struct PlayArgs {
     /// Also write one CSV row per episode to FILE.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+
+    /// Write every episode as a replay file into DIR (`BRIDGE-SEED.replay`; created if
+    /// missing): config, seed and every slot's actions, for `bot-host replay`.
+    #[arg(long, value_name = "DIR")]
+    pub record: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct ReplayArgs {
+    /// Replay files, or folders of them (every `*.replay` inside).
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<PathBuf>,
+
+    /// The plugin to re-simulate on (default: the bridge the file names).
+    #[arg(long, value_name = "P")]
+    pub plugin: Option<String>,
+
+    /// Print one JSON line per file instead of text.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Clone, Args)]

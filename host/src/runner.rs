@@ -4,7 +4,9 @@
 //!
 //! Episode `i` always runs from seed `episode_seed(seed, i)` and every agent is reseeded from
 //! it, so each episode's result is independent of the thread and env it ran on: the same flags
-//! give the same results table at any `--threads`/`--envs`.
+//! give the same results table at any `--threads`/`--envs`. With `--record`, each worker's
+//! plugin pool sits under a [`Recorder`], below the scenario's hooks, and every episode is
+//! written as a replay.
 
 use std::sync::Arc;
 
@@ -12,6 +14,7 @@ use bot_host_env::{EpisodeCounter, EpisodeRow, Episodes, PoolEnv, VecEnv};
 use bot_host_policy::play_plan;
 use indicatif::ProgressBar;
 
+use bot_host_replay::{Recorder, RecordingMeta};
 use bot_host_scenario::{BridgeSetup, Scenario};
 
 use crate::lineup::Lineup;
@@ -32,6 +35,8 @@ pub struct PlaySetup {
     pub threads: usize,
     /// A Lua scenario each worker loads into its own state (the setup `on_init` was given).
     pub scenario: Option<ScenarioSetup>,
+    /// `--record DIR`: write every episode as a replay file there.
+    pub record: Option<std::path::PathBuf>,
 }
 
 /// What a worker needs to load its own copy of a scenario.
@@ -58,8 +63,16 @@ impl PlaySetup {
     }
 }
 
-/// Play `setup.episodes` episodes; the agent's rows, sorted by episode index.
-pub fn play(setup: &PlaySetup, progress: &ProgressBar) -> anyhow::Result<Vec<EpisodeRow>> {
+/// What `play` returns: the agent's rows, sorted by episode index, and the replay files
+/// written (with `record`), sorted.
+#[derive(Debug)]
+pub struct Played {
+    pub rows: Vec<EpisodeRow>,
+    pub replays: Vec<std::path::PathBuf>,
+}
+
+/// Play `setup.episodes` episodes.
+pub fn play(setup: &PlaySetup, progress: &ProgressBar) -> anyhow::Result<Played> {
     let counter = EpisodeCounter::new(setup.seed, setup.episodes);
     let threads = setup.threads.max(1);
     let mut results = std::thread::scope(|scope| {
@@ -67,10 +80,14 @@ pub fn play(setup: &PlaySetup, progress: &ProgressBar) -> anyhow::Result<Vec<Epi
             .map(|_| scope.spawn(|| worker(setup, &counter, progress)))
             .collect();
         let mut all = Vec::with_capacity(setup.episodes.min(4096));
+        let mut replays = Vec::new();
         let mut first_error = None;
         for w in workers {
             match w.join().expect("runner worker panicked") {
-                Ok(mut r) => all.append(&mut r),
+                Ok((mut r, mut files)) => {
+                    all.append(&mut r);
+                    replays.append(&mut files);
+                }
                 Err(e) => {
                     // The others stop at their next claim.
                     counter.stop();
@@ -80,10 +97,11 @@ pub fn play(setup: &PlaySetup, progress: &ProgressBar) -> anyhow::Result<Vec<Epi
         }
         match first_error {
             Some(e) => Err(e),
-            None => Ok(all),
+            None => Ok(Played { rows: all, replays }),
         }
     })?;
-    results.sort_by_key(|r| r.index);
+    results.rows.sort_by_key(|r| r.index);
+    results.replays.sort();
     Ok(results)
 }
 
@@ -92,14 +110,25 @@ fn worker(
     setup: &PlaySetup,
     counter: &Arc<EpisodeCounter>,
     progress: &ProgressBar,
-) -> anyhow::Result<Vec<EpisodeRow>> {
+) -> anyhow::Result<(Vec<EpisodeRow>, Vec<std::path::PathBuf>)> {
     if counter.exhausted() {
-        return Ok(Vec::new());
+        return Ok((Vec::new(), Vec::new()));
     }
     let envs = setup.envs_per_thread.max(1);
-    let pool = Pool::create(&setup.plugin, &setup.config(), envs)?;
+    let config = setup.config();
+    let pool = Pool::create(&setup.plugin, &config, envs)?;
+    let meta = setup.record.as_ref().map(|dir| RecordingMeta {
+        dir: dir.clone(),
+        bridge: setup.plugin.name().to_owned(),
+        bridge_version: setup.plugin.describe().version.clone(),
+        config,
+        scenario: setup
+            .scenario
+            .as_ref()
+            .map(|s| s.path.display().to_string()),
+    });
     let scenario = load_scenario(setup)?;
-    let mut env = PoolEnv::over(ScenarioPool::new(pool, scenario)?);
+    let mut env = PoolEnv::over(ScenarioPool::new(Recorder::new(pool, meta), scenario)?);
     let spec = env.spec().clone();
     let slots = spec.host_slots().max(1);
     let agent_row = setup.lineup.agent_host_row();
@@ -112,7 +141,8 @@ fn worker(
             progress.inc(1);
         }
     })?;
-    Ok(results)
+    let replays = env.into_pool().into_inner().finish()?;
+    Ok((results, replays))
 }
 
 /// A worker's own scenario state, configured as the main thread's was.

@@ -143,6 +143,10 @@ impl<P: RawPool> ScenarioPool<P> {
         &self.pool
     }
 
+    pub fn into_inner(self) -> P {
+        self.pool
+    }
+
     fn error(&self, call: &'static str, e: impl std::fmt::Display) -> PoolError {
         let name = self
             .scenario

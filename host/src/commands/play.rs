@@ -38,7 +38,12 @@ pub fn run(search: &SearchPath, args: &PlayArgs) -> anyhow::Result<ExitCode> {
         envs_per_thread: envs,
         threads: threads.min(episodes),
         scenario: applied.scenario,
+        record: args.record.clone(),
     };
+    if let Some(dir) = &setup.record {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("--record {}: cannot create the folder", dir.display()))?;
+    }
     let progress = if args.json {
         ProgressBar::hidden()
     } else {
@@ -52,8 +57,16 @@ pub fn run(search: &SearchPath, args: &PlayArgs) -> anyhow::Result<ExitCode> {
         bar
     };
     let start = Instant::now();
-    let results = play(&setup, &progress)?;
+    let played = play(&setup, &progress)?;
     progress.finish_and_clear();
+    let results = played.rows;
+    if let Some(dir) = &setup.record {
+        eprintln!(
+            "recorded {} replays in {} (check one with `bot-host replay FILE`)",
+            played.replays.len(),
+            dir.display()
+        );
+    }
     if let Some(path) = &args.csv {
         std::fs::write(path, csv(&results))
             .with_context(|| format!("--csv {}: cannot write", path.display()))?;

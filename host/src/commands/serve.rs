@@ -46,6 +46,7 @@ pub fn run(search: &SearchPath, args: &ServeArgs) -> anyhow::Result<ExitCode> {
         envs_per_thread: 1,
         threads: 1,
         scenario: None,
+        record: None,
     };
     eprintln!(
         "serving `{}` for {} on {}:{}",
@@ -55,7 +56,7 @@ pub fn run(search: &SearchPath, args: &ServeArgs) -> anyhow::Result<ExitCode> {
         args.port
     );
     let start = Instant::now();
-    let results = play(&setup, &ProgressBar::hidden())?;
+    let results = play(&setup, &ProgressBar::hidden())?.rows;
     if args.json {
         println!("{}", Summary::of(&results).json_line());
     } else {
