@@ -52,6 +52,9 @@ pub enum Command {
     /// Re-simulate replay files (from `play --record`) and verify that every slot plays what
     /// it played and the game ends where it ended.
     Replay(ReplayArgs),
+    /// Draw a replay's game as an animated GIF or PNG frames, re-simulating (and verifying)
+    /// it on its bridge.
+    Render(RenderArgs),
 }
 
 #[derive(Debug, Clone, Args)]
@@ -317,6 +320,62 @@ pub struct PlayArgs {
     /// missing): config, seed and every slot's actions, for `bot-host replay`.
     #[arg(long, value_name = "DIR")]
     pub record: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct RenderArgs {
+    /// The replay file.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+
+    /// `game.gif` (an animation) or `frame.png` (one PNG per frame, `frame-TTTTTT.png`, or
+    /// exactly that file when one frame is drawn).
+    #[arg(long, value_name = "OUT")]
+    pub out: PathBuf,
+
+    /// The states to draw: `A..B` (steps A up to B, B left out), `A..` or `T`; state 0 is the
+    /// first observation, state T the one after step T. Default: all.
+    #[arg(long, value_name = "RANGE", value_parser = parse_frames)]
+    pub frames: Option<(usize, Option<usize>)>,
+
+    /// Draw every Nth state of the range (the last one always).
+    #[arg(long, default_value_t = 1, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub every: u64,
+
+    /// Pixels per bridge pixel.
+    #[arg(long, default_value_t = 2, value_name = "K", value_parser = clap::value_parser!(u64).range(1..=16))]
+    pub scale: u64,
+
+    /// GIF frames per second.
+    #[arg(long, default_value_t = 10, value_name = "F", value_parser = clap::value_parser!(u32).range(1..=100))]
+    pub fps: u32,
+
+    /// The plugin to re-simulate on (default: the bridge the file names).
+    #[arg(long, value_name = "P")]
+    pub plugin: Option<String>,
+}
+
+/// `A..B`, `A..` or `T` (one state) as (first, end): `end` is exclusive.
+fn parse_frames(s: &str) -> Result<(usize, Option<usize>), String> {
+    let num = |t: &str| {
+        t.trim()
+            .parse::<usize>()
+            .map_err(|_| format!("`{t}` is not a step number (use A..B, A.. or T)"))
+    };
+    match s.split_once("..") {
+        None => {
+            let t = num(s)?;
+            Ok((t, Some(t + 1)))
+        }
+        Some((a, "")) => Ok((num(a)?, None)),
+        Some((a, b)) => {
+            let (a, b) = (num(a)?, num(b)?);
+            if b <= a {
+                return Err(format!("`{s}` is empty: B must be greater than A"));
+            }
+            Ok((a, Some(b)))
+        }
+    }
 }
 
 #[derive(Debug, Clone, Args)]

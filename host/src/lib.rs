@@ -8,6 +8,7 @@
 pub mod best;
 pub mod cli;
 pub mod commands;
+pub mod frames;
 pub mod learned;
 pub mod lineup;
 pub mod plugin;

@@ -139,3 +139,95 @@ fn a_replay_is_refused_by_another_bridge_and_a_missing_file_by_name() {
     assert!(!ok && out.contains("/nonexistent/x.replay"), "{out}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A GIF's (width, height, frames), decoded.
+fn gif_frames(path: &Path) -> (u16, u16, usize) {
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::RGBA);
+    let mut d = opts.read_info(std::fs::File::open(path).unwrap()).unwrap();
+    let (w, h) = (d.width(), d.height());
+    let mut n = 0;
+    while d.read_next_frame().unwrap().is_some() {
+        n += 1;
+    }
+    (w, h, n)
+}
+
+/// A PNG's (width, height), decoded.
+fn png_size(path: &Path) -> (u32, u32) {
+    let d = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut r = d.read_info().unwrap();
+    let mut buf = vec![0; r.output_buffer_size().unwrap()];
+    let info = r.next_frame(&mut buf).unwrap();
+    (info.width, info.height)
+}
+
+#[test]
+fn every_native_bridge_renders_a_replay_as_gif_and_png() {
+    for (plugin, extra) in BRIDGES {
+        let dir = scratch(&format!("render-{plugin}"));
+        let files = record(plugin, extra, &dir);
+        let file = files[0].to_str().unwrap();
+        let steps = Replay::read(&files[0]).unwrap().steps.len();
+        let gif = dir.join("game.gif");
+        let o = run(&[
+            "render",
+            file,
+            "--out",
+            gif.to_str().unwrap(),
+            "--every",
+            "25",
+        ]);
+        assert!(o.status.success(), "{plugin}: {}", stderr(&o));
+        let (w, h, frames) = gif_frames(&gif);
+        assert_eq!(
+            frames,
+            steps / 25 + 1 + usize::from(!steps.is_multiple_of(25)),
+            "{plugin}"
+        );
+        // One state as one PNG, at scale 1 half the GIF's default scale 2.
+        let png = dir.join("state.png");
+        let o = run(&[
+            "render",
+            file,
+            "--out",
+            png.to_str().unwrap(),
+            "--frames",
+            "1",
+            "--scale",
+            "1",
+        ]);
+        assert!(o.status.success(), "{plugin}: {}", stderr(&o));
+        assert_eq!(
+            png_size(&png),
+            (u32::from(w) / 2, u32::from(h) / 2),
+            "{plugin}"
+        );
+        // A range of PNGs, one file per state.
+        let o = run(&[
+            "render",
+            file,
+            "--out",
+            png.to_str().unwrap(),
+            "--frames",
+            "0..2",
+        ]);
+        assert!(o.status.success(), "{plugin}: {}", stderr(&o));
+        assert!(dir.join("state-000000.png").is_file() && dir.join("state-000001.png").is_file());
+        // A range past the game's end is refused by the flag.
+        let o = run(&[
+            "render",
+            file,
+            "--out",
+            png.to_str().unwrap(),
+            "--frames",
+            "999999",
+        ]);
+        assert!(
+            !o.status.success() && stderr(&o).contains("--frames: the game has"),
+            "{}",
+            stderr(&o)
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

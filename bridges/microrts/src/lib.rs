@@ -17,6 +17,7 @@ pub mod map;
 pub mod observation;
 pub mod options;
 pub mod protocol;
+pub mod render;
 pub mod serve;
 pub mod state;
 pub mod units;

@@ -20,4 +20,4 @@ mod verify;
 
 pub use format::{End, FORMAT, FORMAT_VERSION, Head, Replay, ReplayError, obs_hash, spec_hash};
 pub use record::{Recorder, RecordingMeta};
-pub use verify::{Mismatch, Verified, check_bridge, resimulate};
+pub use verify::{Mismatch, Verified, check_bridge, resimulate, resimulate_with};

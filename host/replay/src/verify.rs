@@ -45,6 +45,9 @@ pub enum Mismatch {
     End { what: String },
     #[error(transparent)]
     Pool(#[from] PoolError),
+    /// What the caller's `on_state` refused (see [`resimulate_with`]).
+    #[error("{0}")]
+    Observer(String),
 }
 
 /// Refuse a replay written by another bridge, or another version of it.
@@ -70,6 +73,17 @@ pub fn check_bridge(replay: &Replay, name: &str, version: &str) -> Result<(), Mi
 /// the first and last observations, the bridge's flags, winner and returns to be the recorded
 /// ones.
 pub fn resimulate<P: RawPool>(pool: &mut P, replay: &Replay) -> Result<Verified, Mismatch> {
+    resimulate_with(pool, replay, |_, _| Ok(()))
+}
+
+/// [`resimulate`], calling `on_state(t, pool)` at every state the game passes through,
+/// once the actions that led there have been checked: `t = 0` after the reset, `t` after step `t` (e.g. to render
+/// frames). An error of `on_state` ends the re-simulation with it.
+pub fn resimulate_with<P: RawPool>(
+    pool: &mut P,
+    replay: &Replay,
+    mut on_state: impl FnMut(usize, &mut P) -> Result<(), Mismatch>,
+) -> Result<Verified, Mismatch> {
     let found = spec_hash(pool.spec());
     if found != replay.head.spec_hash {
         return Err(Mismatch::Spec {
@@ -85,6 +99,7 @@ pub fn resimulate<P: RawPool>(pool: &mut P, replay: &Replay) -> Result<Verified,
             found: start,
         });
     }
+    on_state(0, pool)?;
     let (slots, len) = (replay.head.host_slots, replay.head.action_len);
     let mut actions = vec![0i32; pool.action_buffer_len()];
     let mut bridge_return = vec![0.0f64; slots];
@@ -120,6 +135,7 @@ pub fn resimulate<P: RawPool>(pool: &mut P, replay: &Replay) -> Result<Verified,
         if b.is_done(0) && i + 1 < total {
             return Err(Mismatch::EndedEarly { step: i + 1, total });
         }
+        on_state(i + 1, pool)?;
     }
     let b = pool.buffers();
     let flags = (b.terminated[0] != 0, b.truncated[0] != 0);

@@ -3,6 +3,7 @@
 mod check;
 mod list;
 mod play;
+mod render;
 mod replay;
 mod serve;
 #[cfg(feature = "learn")]
@@ -26,6 +27,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Play(args)) => play::run(&search, &args),
         Some(Command::Serve(args)) => serve::run(&search, &args),
         Some(Command::Replay(args)) => replay::run(&search, &args),
+        Some(Command::Render(args)) => render::run(&search, &args),
         #[cfg(feature = "learn")]
         Some(Command::Train(args)) => train::run(&search, &args),
         #[cfg(not(feature = "learn"))]

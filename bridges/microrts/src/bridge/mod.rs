@@ -282,7 +282,10 @@ impl Bridge for MicroRts {
             },
             max_events_per_step,
             max_episode_steps: Some(opts.max_cycles as u64),
-            render: None,
+            render: {
+                let (width, height) = crate::render::size(map.width as usize, map.height as usize);
+                Some(bot_host_sdk::RenderSpec { width, height })
+            },
         };
         Ok(MicroRts {
             spec,
@@ -300,6 +303,23 @@ impl Bridge for MicroRts {
 
     fn spec(&self) -> &EnvSpec {
         &self.spec
+    }
+
+    fn render(&self, env: usize, rgb: &mut [u8]) -> Result<(), BridgeError> {
+        let e = self
+            .envs
+            .get(env)
+            .ok_or_else(|| BridgeError(format!("env {env} out of range")))?;
+        let (w, h) = crate::render::size(e.gs.width as usize, e.gs.height as usize);
+        if rgb.len() != w * h * 3 || self.spec.render.is_none_or(|r| r.width != w) {
+            // A served game on another map size than the spec's: nothing true to draw.
+            return Err(BridgeError(format!(
+                "render: this game is {}x{}, the pool's frames are for {}x{}",
+                e.gs.width, e.gs.height, self.spec.planes.width, self.spec.planes.height
+            )));
+        }
+        crate::render::draw(&e.gs, rgb);
+        Ok(())
     }
 
     fn reset(&mut self, env: usize, seed: u64, out: &mut EnvOut<'_>) -> Result<(), BridgeError> {
