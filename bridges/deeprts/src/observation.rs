@@ -262,7 +262,8 @@ const PLAYER_COLOURS: [[u8; 3]; 8] = [
 pub const TILE_PIXELS: usize = 8;
 
 /// Draw the game as RGB, `TILE_PIXELS` per tile: terrain, then units in their owner's colour
-/// (buildings fill their footprint with a dark border, mobile units a centred square).
+/// (buildings fill their footprint with a dark border, mobile units a centred square), each
+/// with a hit-point bar along the bottom edge of its footprint (green left, red lost).
 pub fn render(game: &Game, rgb: &mut [u8]) {
     let t = game.terrain();
     let (w, px) = (t.width as usize, TILE_PIXELS);
@@ -304,5 +305,15 @@ pub fn render(game: &Game, rgb: &mut [u8]) {
                 c,
             );
         }
+        let bar = n * px - 2;
+        let max = u.hp_max().max(1);
+        let left = (bar as i64 * i64::from(u.hp.clamp(0, max)) / i64::from(max)) as usize;
+        let y_bar = (y + n) * px - 1;
+        fill(x * px + 1, y_bar, x * px + 1 + bar, y_bar + 1, HP_LOST);
+        fill(x * px + 1, y_bar, x * px + 1 + left, y_bar + 1, HP_LEFT);
     }
 }
+
+/// The hit-point bar of [`render`]: what is left, what was lost.
+pub const HP_LEFT: [u8; 3] = [0, 230, 0];
+pub const HP_LOST: [u8; 3] = [210, 0, 0];

@@ -280,6 +280,30 @@ fn render_draws_the_frame_the_spec_announces() {
     p.bridge().render(0, &mut rgb).unwrap();
     assert!(rgb.iter().any(|&b| b != 0));
     assert!(p.bridge().render(0, &mut rgb[1..]).is_err());
+    // Every unit's hit-point bar: full at the start, nearly all red once it has lost all but one.
+    let px = deeprts::observation::TILE_PIXELS;
+    let bar_end = |game: &deeprts::engine::Game, slot: u16, rgb: &[u8]| {
+        let u = game.unit(slot);
+        let n = u.size() as usize;
+        let (x, y) = ((u.x as usize + n) * px - 2, (u.y as usize + n) * px - 1);
+        let o = (y * r.width + x) * 3;
+        [rgb[o], rgb[o + 1], rgb[o + 2]]
+    };
+    let game = p.bridge().game(0);
+    let placed = |g: &deeprts::engine::Game| -> Vec<u16> {
+        let units = g.live_units().iter().copied();
+        units.filter(|&s| g.unit(s).placed).collect()
+    };
+    let first = placed(game)[0];
+    for slot in placed(game) {
+        let u = game.unit(slot);
+        assert_eq!(u.hp, u.hp_max(), "a unit starts whole");
+        assert_eq!(bar_end(game, slot, &rgb), deeprts::observation::HP_LEFT);
+    }
+    p.bridge_mut().game_mut(0).set_hp(first, 1);
+    p.bridge().render(0, &mut rgb).unwrap();
+    let game = p.bridge().game(0);
+    assert_eq!(bar_end(game, first, &rgb), deeprts::observation::HP_LOST);
 }
 
 #[test]
