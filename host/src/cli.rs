@@ -55,6 +55,9 @@ pub enum Command {
     /// Draw a replay's game as an animated GIF or PNG frames, re-simulating (and verifying)
     /// it on its bridge.
     Render(RenderArgs),
+    /// A local web viewer of the replays in a folder: play, pause, step, scrub, and each
+    /// replay's features over time.
+    View(ViewArgs),
 }
 
 #[derive(Debug, Clone, Args)]
@@ -320,6 +323,25 @@ pub struct PlayArgs {
     /// missing): config, seed and every slot's actions, for `bot-host replay`.
     #[arg(long, value_name = "DIR")]
     pub record: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct ViewArgs {
+    /// The folder of replays (`play --record DIR`).
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
+
+    /// Address to listen on (127.0.0.1: this machine only).
+    #[arg(long, default_value = "127.0.0.1", value_name = "ADDR")]
+    pub host: String,
+
+    /// Port to listen on (0: any free one; the URL is printed).
+    #[arg(long, default_value_t = 8777, value_name = "PORT")]
+    pub port: u16,
+
+    /// Pixels per bridge pixel in the frames.
+    #[arg(long, default_value_t = 2, value_name = "K", value_parser = clap::value_parser!(u64).range(1..=16))]
+    pub scale: u64,
 }
 
 #[derive(Debug, Clone, Args)]

@@ -130,8 +130,18 @@ fn dim(n: usize) -> anyhow::Result<u16> {
 }
 
 fn write_png(path: &Path, frame: &Frame) -> anyhow::Result<()> {
-    let file = BufWriter::new(File::create(path)?);
-    let mut enc = png::Encoder::new(file, frame.width as u32, frame.height as u32);
+    encode_png(BufWriter::new(File::create(path)?), frame)
+}
+
+/// `frame` as the bytes of a PNG file.
+pub fn png_bytes(frame: &Frame) -> Vec<u8> {
+    let mut out = Vec::new();
+    encode_png(&mut out, frame).expect("encoding into memory does not fail");
+    out
+}
+
+fn encode_png<W: std::io::Write>(out: W, frame: &Frame) -> anyhow::Result<()> {
+    let mut enc = png::Encoder::new(out, frame.width as u32, frame.height as u32);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
     let mut w = enc.write_header()?;

@@ -8,6 +8,7 @@ mod replay;
 mod serve;
 #[cfg(feature = "learn")]
 mod train;
+mod view;
 
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -28,6 +29,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Serve(args)) => serve::run(&search, &args),
         Some(Command::Replay(args)) => replay::run(&search, &args),
         Some(Command::Render(args)) => render::run(&search, &args),
+        Some(Command::View(args)) => view::run(search.clone(), &args),
         #[cfg(feature = "learn")]
         Some(Command::Train(args)) => train::run(&search, &args),
         #[cfg(not(feature = "learn"))]
