@@ -162,6 +162,11 @@ fn png_size(path: &Path) -> (u32, u32) {
     (info.width, info.height)
 }
 
+/// `bot-host render FILE --out OUT FLAGS...`.
+fn render(file: &str, out: &Path, flags: &[&str]) -> std::process::Output {
+    run(&[&["render", file, "--out", out.to_str().unwrap()], flags].concat())
+}
+
 #[test]
 fn every_native_bridge_renders_a_replay_as_gif_and_png() {
     for (plugin, extra) in BRIDGES {
@@ -170,64 +175,25 @@ fn every_native_bridge_renders_a_replay_as_gif_and_png() {
         let file = files[0].to_str().unwrap();
         let steps = Replay::read(&files[0]).unwrap().steps.len();
         let gif = dir.join("game.gif");
-        let o = run(&[
-            "render",
-            file,
-            "--out",
-            gif.to_str().unwrap(),
-            "--every",
-            "25",
-        ]);
+        let o = render(file, &gif, &["--every", "25"]);
         assert!(o.status.success(), "{plugin}: {}", stderr(&o));
         let (w, h, frames) = gif_frames(&gif);
-        assert_eq!(
-            frames,
-            steps / 25 + 1 + usize::from(!steps.is_multiple_of(25)),
-            "{plugin}"
-        );
+        let expected = steps / 25 + 1 + usize::from(!steps.is_multiple_of(25));
+        assert_eq!(frames, expected, "{plugin}");
         // One state as one PNG, at scale 1 half the GIF's default scale 2.
         let png = dir.join("state.png");
-        let o = run(&[
-            "render",
-            file,
-            "--out",
-            png.to_str().unwrap(),
-            "--frames",
-            "1",
-            "--scale",
-            "1",
-        ]);
+        let o = render(file, &png, &["--frames", "1", "--scale", "1"]);
         assert!(o.status.success(), "{plugin}: {}", stderr(&o));
-        assert_eq!(
-            png_size(&png),
-            (u32::from(w) / 2, u32::from(h) / 2),
-            "{plugin}"
-        );
+        let half = (u32::from(w) / 2, u32::from(h) / 2);
+        assert_eq!(png_size(&png), half, "{plugin}");
         // A range of PNGs, one file per state.
-        let o = run(&[
-            "render",
-            file,
-            "--out",
-            png.to_str().unwrap(),
-            "--frames",
-            "0..2",
-        ]);
+        let o = render(file, &png, &["--frames", "0..2"]);
         assert!(o.status.success(), "{plugin}: {}", stderr(&o));
         assert!(dir.join("state-000000.png").is_file() && dir.join("state-000001.png").is_file());
         // A range past the game's end is refused by the flag.
-        let o = run(&[
-            "render",
-            file,
-            "--out",
-            png.to_str().unwrap(),
-            "--frames",
-            "999999",
-        ]);
-        assert!(
-            !o.status.success() && stderr(&o).contains("--frames: the game has"),
-            "{}",
-            stderr(&o)
-        );
+        let o = render(file, &png, &["--frames", "999999"]);
+        let refused = !o.status.success() && stderr(&o).contains("--frames: the game has");
+        assert!(refused, "{}", stderr(&o));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
