@@ -1,7 +1,8 @@
 //! `bot-host view DIR`: a local web viewer of the replays in a folder. One page (embedded in
 //! the binary) lists them and plays one on a canvas with play, pause, step and a scrubber,
-//! and charts the learner seat's vector features (resources and the like, named by the
-//! bridge's spec) and its return over time.
+//! and charts over time the learner seat's vector features (resources and the like, named by
+//! the bridge's spec), each player's units made and lost and resources gathered (counted from
+//! the bridge's UNIT_CREATED, UNIT_DIED and RESOURCE_GATHERED events), and the return.
 //!
 //! The server re-simulates a replay the first time it is asked for it (so what it shows is
 //! verified, as `bot-host replay` verifies), keeps its frames as PNGs in memory, and answers:
@@ -16,7 +17,7 @@ use std::sync::{Arc, Mutex};
 
 use anyhow::{Context, bail};
 use bot_host_replay::{Mismatch, Replay, check_bridge, resimulate_with};
-use bot_host_sdk::RawPool;
+use bot_host_sdk::{RawPool, event_kind};
 
 use crate::frames::{png_bytes, upscale};
 use crate::plugin::{Pool, SearchPath};
@@ -111,7 +112,21 @@ impl Library {
         if pool.spec().render.is_none() {
             bail!("{name}: the {} bridge does not render", plugin.name());
         }
-        let names = pool.spec().vector.names.clone();
+        let mut names = pool.spec().vector.names.clone();
+        let features = names.len();
+        // Per player, from the bridge's events: units made and lost, resources brought in.
+        let players = pool.spec().players.len();
+        const COUNTED: [(u32, &str); 3] = [
+            (event_kind::UNIT_CREATED, "units made"),
+            (event_kind::UNIT_DIED, "units lost"),
+            (event_kind::RESOURCE_GATHERED, "resources gathered"),
+        ];
+        for p in 0..players {
+            for (_, what) in COUNTED {
+                names.push(format!("p{p} {what}"));
+            }
+        }
+        let mut counts = vec![0.0f32; players * COUNTED.len()];
         let mut frames = Vec::with_capacity(replay.steps.len() + 1);
         let mut series: Vec<Vec<f32>> = vec![Vec::new(); names.len()];
         let mut returns = Vec::with_capacity(replay.steps.len() + 1);
@@ -120,6 +135,24 @@ impl Library {
         resimulate_with(&mut pool, &replay, |t, pool| {
             let frame = pool.render(0)?.expect("the spec renders");
             frames.push(png_bytes(&upscale(&frame, scale)));
+            if t > 0 {
+                for e in pool.buffers().env_events(0) {
+                    let k = COUNTED.iter().position(|(kind, _)| *kind == e.kind);
+                    if let (Some(k), Ok(p)) = (k, usize::try_from(e.player)) {
+                        if p < players {
+                            let amount = if e.kind == event_kind::RESOURCE_GATHERED {
+                                e.value
+                            } else {
+                                1.0
+                            };
+                            counts[p * COUNTED.len() + k] += amount;
+                        }
+                    }
+                }
+            }
+            for (s, c) in series[features..].iter_mut().zip(&counts) {
+                s.push(*c);
+            }
             if pool.spec().host_slots() > 0 {
                 let row = pool.batch().vector_row(0).to_vec();
                 for (s, v) in series.iter_mut().zip(row) {
@@ -133,6 +166,15 @@ impl Library {
             Ok::<(), Mismatch>(())
         })
         .with_context(|| format!("{name}: re-simulation"))?;
+        // Event counts that stayed 0 (a bridge that does not send that event) are left out.
+        let kept: Vec<usize> = (0..names.len())
+            .filter(|&i| i < features || series[i].iter().any(|v| *v != 0.0))
+            .collect();
+        let names: Vec<String> = kept.iter().map(|&i| names[i].clone()).collect();
+        let series: Vec<Vec<f32>> = kept
+            .iter()
+            .map(|&i| std::mem::take(&mut series[i]))
+            .collect();
         let summary = serde_json::json!({
             "name": name,
             "bridge": replay.head.bridge,
