@@ -138,15 +138,14 @@ impl Library {
             if t > 0 {
                 for e in pool.buffers().env_events(0) {
                     let k = COUNTED.iter().position(|(kind, _)| *kind == e.kind);
-                    if let (Some(k), Ok(p)) = (k, usize::try_from(e.player)) {
-                        if p < players {
-                            let amount = if e.kind == event_kind::RESOURCE_GATHERED {
-                                e.value
-                            } else {
-                                1.0
-                            };
-                            counts[p * COUNTED.len() + k] += amount;
-                        }
+                    let p = usize::try_from(e.player).ok().filter(|&p| p < players);
+                    if let (Some(k), Some(p)) = (k, p) {
+                        let amount = if e.kind == event_kind::RESOURCE_GATHERED {
+                            e.value
+                        } else {
+                            1.0
+                        };
+                        counts[p * COUNTED.len() + k] += amount;
                     }
                 }
             }
