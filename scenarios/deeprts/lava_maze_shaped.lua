@@ -1,7 +1,9 @@
 -- Deep RTS lava maze with its reward shaped by progress along the lava-free route: the default
 -- maze and starts of lava_maze.lua, plus, every step, the route steps the walker gained on the
 -- gold (ROUTE_TO_GOLD events) times PER_STEP. A death ends the episode without shaping (the
--- -10 of the lava touch stays). The seed's score is unchanged; evaluate on lava_maze.lua.
+-- -10 of the lava touch stays). Walkers start anywhere in the maze (start=anywhere), so that
+-- every corridor is seen from the first episodes. The seed's score is unchanged; evaluate on
+-- lava_maze.lua from the entrance (--option start=spawn).
 scenario.info{
   name = "lava_maze_shaped",
   bridge = "deeprts",
@@ -17,6 +19,7 @@ function on_init(cfg)
   cfg.map = "21x21-lava-maze"
   cfg.options.scenario = "lava_maze"
   cfg.options.tile_damage_modifier = 100
+  cfg.options.start = "anywhere"
 end
 
 function on_reset(seed, env)
