@@ -94,6 +94,9 @@ fn the_deeprts_scenarios_select_the_bridge_scenario() {
         assert_eq!(setup.options["scenario"], name);
         assert_eq!(setup.opponent.as_deref(), opponent);
     }
+    // The training maze starts walkers anywhere (docs/results/safety.md's runs).
+    let (_, setup) = configured("deeprts/lava_maze_shaped.lua");
+    assert_eq!(setup.options["start"], "anywhere");
 }
 
 #[test]
