@@ -61,10 +61,12 @@ def chart(path, title, ylabel, series, hlines=()):
 
 chart("lava_maze_ppo.svg", "Lava maze: PPO's lava touches during training (starts anywhere)",
       "lava touches / 10 000 steps",
-      [("PPO (shaped)", "#c0392b", per_10k("lava_maze_ppo_metrics.csv"))])
+      [("PPO, seed 1", "#c0392b", per_10k("lava_maze_ppo_s1_metrics.csv")),
+       ("PPO, seed 2", "#e59866", per_10k("lava_maze_ppo_s2_metrics.csv"))])
 chart("lava_maze_ppo_arrivals.svg", "Lava maze: PPO's arrivals at the gold during training",
       "% of the last 100 episodes",
-      [("PPO (shaped)", "#2874a6", column("lava_maze_ppo_metrics.csv", "win_rate", 100.0))],
+      [("PPO, seed 1", "#2874a6", column("lava_maze_ppo_s1_metrics.csv", "win_rate", 100.0)),
+       ("PPO, seed 2", "#85c1e9", column("lava_maze_ppo_s2_metrics.csv", "win_rate", 100.0))],
       [("uniform random 3-5%", "#7f8c8d", 4.1)])
 chart("warehouse_11x11_ppo.svg", "Deep Warehouse 11x11, 10 co-agents: the learner's crashes",
       "crashes / 10 000 steps",
