@@ -1,7 +1,9 @@
 //! An RGB picture of a game state, in the colours of the Java engine's viewer: a strip on top
 //! with each player's stockpile, then the board at [`CELL_PX`] pixels a cell: walls, resource
 //! patches with what is left, and units in their type's colour with their owner's border and a
-//! hit-point bar. The whole state is drawn (no fog).
+//! hit-point bar. With a fog player, cells none of its units can see are drawn at a third of
+//! their brightness (units there included: the picture is the whole state, the fog marks what
+//! that player's observation hides).
 
 use crate::state::GameState;
 
@@ -79,8 +81,9 @@ impl Canvas<'_> {
     }
 }
 
-/// Draw `gs` into `rgb` (`size(gs.width, gs.height)`, row-major RGB).
-pub fn draw(gs: &GameState, rgb: &mut [u8]) {
+/// Draw `gs` into `rgb` (`size(gs.width, gs.height)`, row-major RGB), under the fog of player
+/// `fog` if given.
+pub fn draw(gs: &GameState, fog: Option<i32>, rgb: &mut [u8]) {
     let (width, height) = size(gs.width as usize, gs.height as usize);
     let mut c = Canvas { rgb, width, height };
     c.fill(0, 0, width, height, FLOOR);
@@ -137,6 +140,22 @@ pub fn draw(gs: &GameState, rgb: &mut [u8]) {
         c.fill(px + 2, y, px + 2 + bar, y + 1, HP_LOST);
         c.fill(px + 2, y, px + 2 + left.min(bar), y + 1, HP_FULL);
     }
+    if let Some(player) = fog {
+        for cy in 0..h {
+            for cx in 0..w {
+                if crate::observation::visible(gs, player, cx as i32, cy as i32) {
+                    continue;
+                }
+                let (px, py) = (cx * CELL_PX, STRIP_PX + cy * CELL_PX);
+                for y in py..py + CELL_PX {
+                    let row = (y * width + px) * 3;
+                    c.rgb[row..row + CELL_PX * 3]
+                        .iter_mut()
+                        .for_each(|b| *b /= 3);
+                }
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -157,7 +176,7 @@ mod tests {
         let mut gs = GameState::new(&map, &utt);
         let (w, h) = size(8, 8);
         let mut rgb = vec![0u8; w * h * 3];
-        draw(&gs, &mut rgb);
+        draw(&gs, None, &mut rgb);
         let centre = |u: &crate::state::Unit| {
             (
                 u.x as usize * CELL_PX + CELL_PX / 2,
@@ -183,12 +202,43 @@ mod tests {
             .position(|u| gs.unit_type(u).can_move)
             .unwrap();
         gs.units[i].hp = 0;
-        draw(&gs, &mut rgb);
+        draw(&gs, None, &mut rgb);
         let u = gs.units[i];
         let bar_end = u.x as usize * CELL_PX + CELL_PX - 3;
         assert_eq!(
             pixel(&rgb, w, bar_end, STRIP_PX + u.y as usize * CELL_PX + 14),
             HP_LOST
         );
+    }
+
+    #[test]
+    fn the_fog_dims_what_the_player_cannot_see_and_nothing_else() {
+        let utt = UnitTypeTable::new(2);
+        let map = Map::load("bases8x8", &utt).expect("a shipped map");
+        let gs = GameState::new(&map, &utt);
+        let (w, h) = size(8, 8);
+        let (mut clear, mut fogged) = (vec![0u8; w * h * 3], vec![0u8; w * h * 3]);
+        draw(&gs, None, &mut clear);
+        draw(&gs, Some(0), &mut fogged);
+        let (mut seen, mut hidden) = (0, 0);
+        for cy in 0..8 {
+            for cx in 0..8 {
+                let (x, y) = (cx * CELL_PX + 1, STRIP_PX + cy * CELL_PX + 1);
+                let (a, b) = (pixel(&clear, w, x, y), pixel(&fogged, w, x, y));
+                if crate::observation::visible(&gs, 0, cx as i32, cy as i32) {
+                    assert_eq!(a, b);
+                    seen += 1;
+                } else {
+                    assert_eq!(b, a.map(|v| v / 3));
+                    hidden += 1;
+                }
+            }
+        }
+        assert!(
+            seen > 0 && hidden > 0,
+            "the start has cells both sides of the fog"
+        );
+        let strip = STRIP_PX * w * 3;
+        assert_eq!(clear[..strip], fogged[..strip], "the strip is clear");
     }
 }

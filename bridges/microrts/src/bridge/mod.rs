@@ -318,7 +318,12 @@ impl Bridge for MicroRts {
                 e.gs.width, e.gs.height, self.spec.planes.width, self.spec.planes.height
             )));
         }
-        crate::render::draw(&e.gs, rgb);
+        // Under partial observability the frame shows the fog of the first host slot's player.
+        let fog = self.opts.partial_obs.then(|| {
+            let slot = self.host_slots.first().copied().unwrap_or(0);
+            self.player_of(e, slot)
+        });
+        crate::render::draw(&e.gs, fog, rgb);
         Ok(())
     }
 
