@@ -16,11 +16,11 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 use anyhow::{Context, bail};
-use bot_host_replay::{Mismatch, Replay, check_bridge, resimulate_with};
+use bot_host_replay::{Mismatch, Replay, resimulate_with};
 use bot_host_sdk::{RawPool, event_kind};
 
 use crate::frames::{png_bytes, upscale};
-use crate::plugin::{Pool, SearchPath};
+use crate::plugin::SearchPath;
 
 const PAGE: &str = include_str!("../viewer/index.html");
 
@@ -88,11 +88,12 @@ impl Library {
 
     /// Replay `name`, re-simulated and drawn (once; later calls share the result).
     pub fn drawn(&self, name: &str) -> anyhow::Result<Arc<Drawn>> {
-        if !self.names().iter().any(|n| n == name) {
-            bail!("no replay {name:?} in {}", self.dir.display());
-        }
+        // Every frame request lands here: a drawn replay is answered without listing the folder.
         if let Some(d) = self.drawn.lock().expect("not poisoned").get(name) {
             return Ok(Arc::clone(d));
+        }
+        if !self.names().iter().any(|n| n == name) {
+            bail!("no replay {name:?} in {}", self.dir.display());
         }
         let d = Arc::new(self.draw(name)?);
         self.drawn
@@ -103,14 +104,10 @@ impl Library {
     }
 
     fn draw(&self, name: &str) -> anyhow::Result<Drawn> {
-        let path = self.dir.join(name);
-        let replay = Replay::read(&path)?;
-        let plugin = crate::commands::load(&replay.head.bridge, &self.search)?;
-        check_bridge(&replay, plugin.name(), &plugin.describe().version)?;
-        let mut pool = Pool::create(&plugin, &replay.head.config, 1)
-            .context("the recorded config is refused by this plugin")?;
+        let (replay, mut pool) =
+            crate::commands::replay::open(&self.search, None, &self.dir.join(name))?;
         if pool.spec().render.is_none() {
-            bail!("{name}: the {} bridge does not render", plugin.name());
+            bail!("{name}: the {} bridge does not render", replay.head.bridge);
         }
         let mut names = pool.spec().vector.names.clone();
         let features = names.len();

@@ -127,11 +127,9 @@ pub fn draw(gs: &GameState, fog: Option<i32>, rgb: &mut [u8]) {
             py + CELL_PX - inset - border + 1,
             colour,
         );
-        if t.is_stockpile || u.resources > 0 {
-            // What a worker carries (a base shows nothing: the strip has the stockpile).
-            if u.resources > 0 {
-                c.number(px + 6, py + 6, u.resources, [0, 0, 0]);
-            }
+        // What a worker carries (a base's stockpile is in the strip).
+        if u.resources > 0 {
+            c.number(px + 6, py + 6, u.resources, [0, 0, 0]);
         }
         // Hit points: a bar along the cell's bottom edge, green for what is left.
         let bar = CELL_PX - 4;

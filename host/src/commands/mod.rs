@@ -4,7 +4,7 @@ mod check;
 mod list;
 mod play;
 mod render;
-mod replay;
+pub(crate) mod replay;
 mod serve;
 #[cfg(feature = "learn")]
 mod train;

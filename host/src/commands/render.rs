@@ -4,27 +4,20 @@
 use std::process::ExitCode;
 
 use anyhow::{Context, bail};
-use bot_host_replay::{Mismatch, Replay, check_bridge, resimulate_with};
+use bot_host_replay::{Mismatch, resimulate_with};
 use bot_host_sdk::RawPool;
 
 use crate::cli::RenderArgs;
 use crate::frames::{FrameSink, upscale};
-use crate::plugin::{Pool, SearchPath};
+use crate::plugin::SearchPath;
 
 pub fn run(search: &SearchPath, args: &RenderArgs) -> anyhow::Result<ExitCode> {
-    let replay = Replay::read(&args.file)?;
-    let plugin = super::load(
-        args.plugin.as_deref().unwrap_or(&replay.head.bridge),
-        search,
-    )?;
-    check_bridge(&replay, plugin.name(), &plugin.describe().version)?;
-    let mut pool = Pool::create(&plugin, &replay.head.config, 1)
-        .context("the recorded config is refused by this plugin")?;
+    let (replay, mut pool) = super::replay::open(search, args.plugin.as_deref(), &args.file)?;
     if pool.spec().render.is_none() {
         bail!(
             "{}: the {} bridge does not render",
             args.file.display(),
-            plugin.name()
+            replay.head.bridge
         );
     }
     let last = replay.steps.len();

@@ -73,13 +73,24 @@ fn expand(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
     Ok(files)
 }
 
-/// Re-simulate one file; its one-line summary.
-fn verify(search: &SearchPath, plugin: Option<&str>, file: &Path) -> anyhow::Result<String> {
+/// Read `file` and make the fresh one-env pool it re-simulates on: its own bridge (or
+/// `plugin`), refused when the bridge or its version is not the one that recorded it.
+pub fn open(
+    search: &SearchPath,
+    plugin: Option<&str>,
+    file: &Path,
+) -> anyhow::Result<(Replay, Pool)> {
     let replay = Replay::read(file)?;
     let plugin = super::load(plugin.unwrap_or(&replay.head.bridge), search)?;
     check_bridge(&replay, plugin.name(), &plugin.describe().version)?;
-    let mut pool = Pool::create(&plugin, &replay.head.config, 1)
+    let pool = Pool::create(&plugin, &replay.head.config, 1)
         .context("the recorded config is refused by this plugin")?;
+    Ok((replay, pool))
+}
+
+/// Re-simulate one file; its one-line summary.
+fn verify(search: &SearchPath, plugin: Option<&str>, file: &Path) -> anyhow::Result<String> {
+    let (replay, mut pool) = open(search, plugin, file)?;
     let v = resimulate(&mut pool, &replay)?;
     let winner = match v.winner {
         Some(-1) => "a draw".to_owned(),
